@@ -301,3 +301,29 @@ proptest! {
         prop_assert!(s.max_divergence() * grid.h / u <= 1e-8);
     }
 }
+
+/// The mean-velocity lead raises the predictor's bulk target by what a later coupling
+/// stage removes: with nothing removed the field ends the step at target + lead; a
+/// non-finite lead is refused by name.
+#[test]
+fn mean_velocity_lead_raises_the_bulk_target() {
+    let mut s = channel(10, 2, 1e-4);
+    s.set_mean_velocity_forcing(Some(MeanVelocityForcing {
+        axis: 0,
+        target: 0.3,
+    }))
+    .unwrap();
+    s.set_velocity(|d, _| if d == 0 { 0.3 } else { 0.0 });
+    let dt = 0.5 * s.stable_dt(0.5);
+    s.step(dt).unwrap();
+    assert!((s.bulk_velocity(0) / 0.3 - 1.0).abs() < 1e-12);
+    s.set_mean_velocity_lead(0.01).unwrap();
+    s.step(dt).unwrap();
+    assert!(
+        (s.bulk_velocity(0) / 0.31 - 1.0).abs() < 1e-12,
+        "{}",
+        s.bulk_velocity(0)
+    );
+    let err = s.set_mean_velocity_lead(f64::NAN).unwrap_err().to_string();
+    assert!(err.contains("mean_velocity_lead"), "{err}");
+}

@@ -72,10 +72,15 @@ fn refuses_gravity_in_the_fluid_and_coarse_particles() {
 /// At steady state the momentum the IB removes balances the driving pressure gradient
 /// exactly (discrete momentum conservation of the periodic box), the drag is along the
 /// flow, and the array drag is in the range of the Zick & Homsy value (7.44 at c = 0.216).
+/// The superficial velocity of the field at the end of the coupled step (after the IB
+/// imposition and its projection) is the forcing's target: the lead puts back what the
+/// imposition removes (without it, 1-2 % below at this resolution).
 #[test]
 fn periodic_array_momentum_balance() {
     let run = run_array(0.216, 8.0, 3000).unwrap();
     assert!(run.converged, "{run:?}");
+    // (to the lag of one step's lead behind a force still changing by < 2e-5 per window)
+    assert!((run.bulk_end_ratio - 1.0).abs() < 1e-6, "{run:?}");
     assert!(
         ((run.k - run.k_from_gradient) / run.k).abs() < 1e-6,
         "{run:?}"

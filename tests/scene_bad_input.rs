@@ -177,3 +177,34 @@ fn coupling_velocity_sampling_is_optional_and_checked() {
         assert!(e.contains(n), "no {n:?} in {e}");
     }
 }
+
+/// `coupling.forcing` of a resolved scene: optional (default `linear`), `quadratic` and
+/// `volume-fraction` select the other IB impositions; anything else is an error naming the
+/// value and the allowed ones.
+#[test]
+fn resolved_coupling_forcing_is_optional_and_checked() {
+    use proppant::coupling::resolved::ForcingScheme;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/slot_conveyance_resolved.toml");
+    let example = std::fs::read_to_string(&path).unwrap();
+    let with = |line: &str| example.replacen("interval = 10", &format!("interval = 10\n{line}"), 1);
+    let scheme = |text: &str| {
+        let scene = Scene::from_toml_str(text, "s.toml").unwrap();
+        let sim = build(&scene, &path).unwrap();
+        sim.resolved.unwrap().ib.forcing
+    };
+    assert_eq!(scheme(&example), ForcingScheme::Interpolated);
+    assert_eq!(
+        scheme(&with("forcing = \"quadratic\"")),
+        ForcingScheme::QuadraticInterpolated
+    );
+    assert_eq!(
+        scheme(&with("forcing = \"volume-fraction\"")),
+        ForcingScheme::VolumeFraction
+    );
+    let e = Scene::from_toml_str(&with("forcing = \"cubic\""), "bad.toml")
+        .unwrap_err()
+        .to_string();
+    for n in ["bad.toml", "`cubic`", "`linear`", "`quadratic`"] {
+        assert!(e.contains(n), "no {n:?} in {e}");
+    }
+}

@@ -168,6 +168,9 @@ pub struct FluidSolver {
     active: [bool; 3],
     forcing: Option<MeanVelocityForcing>,
     forcing_acceleration: f64,
+    /// Bulk velocity that a coupling removes after each step (see
+    /// [`FluidSolver::set_mean_velocity_lead`]); the forcing's predictor target is raised by it.
+    forcing_lead: f64,
     /// alpha on faces (1 when volume averaging is off), padded like the velocity.
     alpha_face: [Vec<f64>; 3],
     /// alpha on faces of the previous step (from `void_fraction_previous`).
@@ -240,6 +243,7 @@ impl FluidSolver {
             active: [true; 3],
             forcing: None,
             forcing_acceleration: 0.0,
+            forcing_lead: 0.0,
             alpha_face,
             history: None,
             poisson,
@@ -338,6 +342,19 @@ impl FluidSolver {
             }
         }
         self.forcing = forcing;
+        Ok(())
+    }
+
+    /// Bulk velocity along the forcing axis that the caller removes from the field after
+    /// each step (e.g. the immersed-boundary imposition, which runs after the fluid step).
+    /// The forcing then makes the predictor's bulk velocity `target + lead`, so the field at
+    /// the end of the whole coupled step holds the target: the flow whose drag is measured
+    /// is the one at the target flux. 0 (the default) for a field nothing else changes.
+    pub fn set_mean_velocity_lead(&mut self, lead: f64) -> Result<()> {
+        if !lead.is_finite() {
+            return Err(Error::invalid("mean_velocity_lead", lead, "a finite speed"));
+        }
+        self.forcing_lead = lead;
         Ok(())
     }
 
@@ -883,7 +900,8 @@ impl FluidSolver {
             let faces = &self.masks.free_faces[a];
             if !faces.is_empty() {
                 let sum: f64 = faces.iter().map(|ff| self.star[a].data[ff.c]).sum();
-                let correction = fc.target - sum / faces.len() as f64;
+                // (target + lead): what a later coupling stage removes is put back here.
+                let correction = fc.target + self.forcing_lead - sum / faces.len() as f64;
                 let star = &mut self.star[a];
                 for ff in faces {
                     star.data[ff.c] += correction;

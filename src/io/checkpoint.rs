@@ -12,7 +12,7 @@ use std::path::Path;
 /// Written at the start of every checkpoint file.
 pub const MAGIC: &[u8] = b"PROPPANT-CHECKPOINT";
 /// Bumped whenever the layout changes; older files are refused by name.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// Appends values to a byte buffer.
 #[derive(Debug, Default)]

@@ -70,6 +70,7 @@ impl FluidSolver {
             active: _,     // derived from the grid and boundaries
             forcing: _,    // from the scene
             forcing_acceleration,
+            forcing_lead,
             alpha_face,
             alpha_face_previous: _, // rebuilt from void_fraction_previous every step
             transport: _,           // rebuilt from alpha_face and velocity every step
@@ -94,6 +95,7 @@ impl FluidSolver {
         e.put(time);
         e.put(steps);
         e.put(forcing_acceleration);
+        e.put(forcing_lead);
         for a in alpha_face {
             e.put(a);
         }
@@ -118,6 +120,7 @@ impl FluidSolver {
         self.time = d.get()?;
         self.steps = d.get()?;
         self.forcing_acceleration = d.get()?;
+        self.forcing_lead = d.get()?;
         for a in &mut self.alpha_face {
             get_cells(d, a, "face void fraction")?;
         }

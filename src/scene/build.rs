@@ -705,7 +705,7 @@ impl Simulation {
         match (&self.dem, &self.fluid, &self.coupling) {
             (Some(d), _, Some(c)) => c.settings.dem_steps_per_cfd_step as f64 * d.dt,
             (Some(d), Some(_), None) => match self.scene.coupling {
-                Coupling::Resolved { interval } => interval as f64 * d.dt,
+                Coupling::Resolved { interval, .. } => interval as f64 * d.dt,
                 _ => d.dt,
             },
             (Some(d), _, None) => d.dt,
@@ -746,7 +746,7 @@ impl Simulation {
                 (Some(c), _, Some(d), Some(f)) => super::coupled::step(c, f, d),
                 (None, Some(resolved), Some(d), Some(f)) => {
                     let interval = match self.scene.coupling {
-                        Coupling::Resolved { interval } => interval,
+                        Coupling::Resolved { interval, .. } => interval,
                         _ => 1,
                     };
                     super::coupled::step_resolved(resolved, f, d, interval)

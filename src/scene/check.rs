@@ -291,7 +291,7 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
             "CFL: no velocity scale (fluid at rest, no settling)".to_string()
         };
         let interval = match scene.coupling {
-            Coupling::Unresolved { interval, .. } | Coupling::Resolved { interval } => {
+            Coupling::Unresolved { interval, .. } | Coupling::Resolved { interval, .. } => {
                 Some(interval)
             }
             Coupling::None => None,

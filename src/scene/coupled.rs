@@ -8,9 +8,9 @@
 //! wall-cell pressure gradient and the destroyed-particle void fraction). The resolved coupling's step and its restart state
 //! are at the end.
 
-use super::schema::{self, Coupling, Scene};
+use super::schema::{self, Coupling, IbForcing, Scene};
 use crate::coupling::resolved::with_dem::step_with_dem;
-use crate::coupling::resolved::{IbCoupling, RigidMotion};
+use crate::coupling::resolved::{ForcingScheme, IbCoupling, RigidMotion};
 use crate::coupling::unresolved::{
     CoupledSimulation, CouplingModel, CouplingSettings, DragLaw, UnresolvedCoupling,
     VelocitySampling, VoidFractionScheme,
@@ -122,6 +122,13 @@ pub fn couple_resolved(
     fluid.gravity = [0.0; 3];
     let mut ib = IbCoupling::new(fluid);
     ib.gravity = scene.gravity;
+    if let Coupling::Resolved { forcing, .. } = scene.coupling {
+        ib.forcing = match forcing {
+            IbForcing::VolumeFraction => ForcingScheme::VolumeFraction,
+            IbForcing::Linear => ForcingScheme::Interpolated,
+            IbForcing::Quadratic => ForcingScheme::QuadraticInterpolated,
+        };
+    }
     if !restored {
         dem.check_time_step()?;
     }

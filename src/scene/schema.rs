@@ -274,7 +274,26 @@ pub enum Coupling {
     Resolved {
         #[serde(default = "default_interval")]
         interval: usize,
+        /// How the rigid-body velocity is imposed (default `linear`).
+        #[serde(default)]
+        forcing: IbForcing,
     },
+}
+
+/// The immersed-boundary imposition (`coupling.forcing`; see
+/// `crate::coupling::resolved::ForcingScheme` for what each measured).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum IbForcing {
+    /// The seed's covered-volume-fraction blend (Hager 2014).
+    VolumeFraction,
+    /// Linear interpolated direct forcing on the covered faces (Fadlun et al. 2000); best at
+    /// finite Re_p on 8-10 cells per diameter.
+    #[default]
+    Linear,
+    /// Quadratic interpolated forcing on every first-layer face; best in creeping flow
+    /// (Re_p << 1), worse than `linear` at Re_p >= 10 on 8 cells per diameter.
+    Quadratic,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

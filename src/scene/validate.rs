@@ -349,7 +349,7 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
 
     match &scene.coupling {
         Coupling::None => {}
-        Coupling::Unresolved { interval, .. } | Coupling::Resolved { interval } => {
+        Coupling::Unresolved { interval, .. } | Coupling::Resolved { interval, .. } => {
             if scene.fluid.is_none() {
                 return Err(c.err(
                     "coupling.type",

@@ -5,7 +5,10 @@
 //!   with U the superficial velocity, against Zick & Homsy (1982) Table 2 / Sangani &
 //!   Acrivos (1982) (`reference-data/zick_homsy_1982_simple_cubic_K.csv`); the flow is
 //!   driven by a uniform pressure gradient that holds the bulk velocity (mean-velocity
-//!   forcing), and marched to a steady state;
+//!   forcing, with the coupling's lead so that the field at the end of each coupled step
+//!   carries the target flux, see [`crate::coupling::resolved`]), and marched to a steady
+//!   state; rows for the default linear forcing (`array c=<c>`) and for the quadratic option
+//!   (`array c=<c> quadratic`), both gated at 3 % at 10 cells per diameter;
 //! - an isolated fixed sphere in a uniform stream at Re_p = 1, 10, 54, 100 (full tier)
 //!   against the independent FEM solution (`reference-data/isolated_sphere_cd_computed.csv`),
 //!   in a 10 d x 10 d cross-section (blockage 0.8 %) with periodic sides, 5 d upstream and
@@ -404,7 +407,8 @@ impl Benchmark for IbDragVerification {
          blockage) against an independent FEM solution; and (full tier) the terminal velocity of a free \
          sphere settling from rest (d = 0.5 mm, rho_p = 2600, mu = 0.003) against the \
          Clift-Grace-Weber drag. Forcing: interpolated direct forcing on the \
-         MAC faces (linear profile on the covered first-layer faces), force by momentum exchange."
+         MAC faces (default: linear profile on the covered first-layer faces; array rows marked \
+         `quadratic`: the quadratic profile on every first-layer face), force by momentum exchange."
     }
     fn references(&self) -> Vec<Reference> {
         vec![
@@ -437,15 +441,23 @@ impl Benchmark for IbDragVerification {
             Tier::Full => &[0.001, 0.01, 0.027, 0.064, 0.125, 0.216, 0.343],
         };
         let references = array_references();
-        for (k, &c) in fractions.iter().enumerate() {
-            let case = format!("array c={c}");
-            progress.update(&case, k as f64 / fractions.len() as f64);
+        // The default forcing, then the quadratic option (case suffix ` quadratic`).
+        let schemes = [
+            (ForcingScheme::Interpolated, ""),
+            (ForcingScheme::QuadraticInterpolated, " quadratic"),
+        ];
+        let cases = schemes
+            .iter()
+            .flat_map(|&scheme| fractions.iter().map(move |&c| (scheme, c)));
+        for (k, ((forcing, suffix), c)) in cases.enumerate() {
+            let case = format!("array c={c}{suffix}");
+            progress.update(&case, k as f64 / (2 * fractions.len()) as f64);
             let Some(&(_, k_ref, source)) = references.iter().find(|r| (r.0 - c).abs() < 1e-12)
             else {
                 continue;
             };
             let start = std::time::Instant::now();
-            let run = run_array(c, n, 40_000)?;
+            let run = run_array_at(c, n, 40_000, [0.0; 3], 1.0, forcing)?;
             let wall = start.elapsed().as_secs_f64();
             let tolerance = if (n - 10.0).abs() < 1e-9 {
                 TOLERANCE_AT_10

@@ -8,7 +8,9 @@
 //!   over 50 steps below 1e-4 of the force; ~4 (a/h)^2 steps: the time to steady is gap
 //!   diffusion, a^2 / nu, not the box). v_w/v_t = 3 pi mu d U / F, against Faxen's
 //!   mid-plane series (`reference-data/faxen_midplane_series_computed.csv`) at the realised
-//!   d/a, gated at 3 % for d/a <= 0.4 (issue 7), reported above.
+//!   d/a, gated at 3 % for d/a <= 0.4 (issue 7), reported above; rows for the default
+//!   linear forcing (`stokes d/a=<v>`) and for the quadratic option (`stokes d/a=<v>
+//!   quadratic`).
 //!
 //!   Box: only the half gap below the mid-plane is meshed (slip plane there: the mirror
 //!   symmetry; equal to the full gap to round-off, `tests/resolved_wall_settling.rs`),
@@ -70,7 +72,7 @@ pub const LATERAL_OVER_GAP: f64 = 2.1;
 /// run_to_steady tolerance of the Stokes runs (measured: 1e-4 against 2e-5 changes
 /// v_w/v_t by 0.03 % at d/a = 0.4, 8 cells per diameter, 0.05 % with the centre off-node).
 pub const STEADY_TOLERANCE: f64 = 1e-4;
-const QUICK_NOTE: &str = "Quick tier: Stokes limit at d/a = 0.4 (gated) and 0.5 (reported: Faxen's \
+const QUICK_NOTE: &str = "Quick tier: Stokes limit, default linear and optional quadratic forcing, at d/a = 0.4 (gated) and 0.5 (reported: Faxen's \
      series is ~3 % off the exact value there; the gap rounds up to 9 and 10 half-gap cells at 8.8 \
      and 9.6 cells per diameter, so d/a = 0.489 and 0.48 there, compared at the realised value), \
      at 8, 8.8 and 9.6 cells per diameter (half gap 10, 11, 12 cells at d/a = 0.4: exactly 0.4), \
@@ -366,9 +368,17 @@ impl Benchmark for WallSettling {
             Tier::Quick => &[0.4, 0.5],
             Tier::Full => &[0.3, 0.4, 0.5, 0.7, 0.9],
         };
-        for (k, &r) in ratios.iter().enumerate() {
-            let case = format!("stokes d/a={r}");
-            progress.update(&case, k as f64 / ratios.len() as f64);
+        // The default forcing, then the quadratic option (case suffix ` quadratic`).
+        let schemes = [
+            (ForcingScheme::Interpolated, ""),
+            (ForcingScheme::QuadraticInterpolated, " quadratic"),
+        ];
+        let cases = schemes
+            .iter()
+            .flat_map(|&scheme| ratios.iter().map(move |&r| (scheme, r)));
+        for (k, ((forcing, suffix), r)) in cases.enumerate() {
+            let case = format!("stokes d/a={r}{suffix}");
+            progress.update(&case, k as f64 / (2 * ratios.len()) as f64);
             let start = std::time::Instant::now();
             let run = stokes_ratio(StokesSetup {
                 d_over_a: r,
@@ -379,7 +389,7 @@ impl Benchmark for WallSettling {
                 node_offset: [0.0; 2],
                 tolerance: STEADY_TOLERANCE,
                 max_steps: 400_000,
-                forcing: ForcingScheme::Interpolated,
+                forcing,
             })?;
             // Against Faxen's series at the realised d/a (the gap is whole cells).
             let reference = faxen_midplane_factor(run.d_over_a.min(0.5))?;
@@ -466,17 +476,30 @@ impl Benchmark for WallSettling {
         let mut labels: Vec<&str> = rows.iter().map(|r| r.resolution.as_str()).collect();
         labels.sort();
         labels.dedup();
+        // Case `<kind> d/a=<v>[ quadratic]`: one series per kind, forcing and resolution.
+        let d_over_a = |case: &str| -> Option<f64> {
+            case.split("d/a=")
+                .nth(1)?
+                .split_whitespace()
+                .next()?
+                .parse()
+                .ok()
+        };
         for label in labels {
-            for kind in ["stokes", "re7"] {
+            for (kind, forcing) in [("stokes", ""), ("stokes", " quadratic"), ("re7", "")] {
                 let mut pts: Vec<(f64, f64)> = rows
                     .iter()
-                    .filter(|r| r.resolution == label && r.case.starts_with(kind))
-                    .filter_map(|r| Some((r.case.split("d/a=").nth(1)?.parse().ok()?, r.value)))
+                    .filter(|r| {
+                        r.resolution == label
+                            && r.case.starts_with(kind)
+                            && r.case.ends_with("quadratic") != forcing.is_empty()
+                    })
+                    .filter_map(|r| Some((d_over_a(&r.case)?, r.value)))
                     .collect();
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
                 if !pts.is_empty() {
                     fig.series.push(Series::new(
-                        format!("IB {kind} {label}"),
+                        format!("IB {kind}{forcing} {label}"),
                         pts,
                         SeriesStyle::LineMarkers,
                     ));

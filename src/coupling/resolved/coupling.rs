@@ -53,18 +53,19 @@ pub enum ForcingScheme {
     /// Its steady state depends on dt through the cut faces (they relax by alpha per step).
     VolumeFraction,
     /// Inside faces rigid, the covered faces of the first outside layer linearly
-    /// interpolated (Fadlun et al. 2000). The default. Measured (Stokes array) 2-10 % too
-    /// much drag at 8-12 cells per diameter, varying by up to 9 % with the sphere's
-    /// sub-cell position; isolated sphere at 8 cells per diameter: Re = 10 +2.08 %,
-    /// Re = 54 +3.71 %.
+    /// interpolated (Fadlun et al. 2000). The default. Measured (Stokes array, with the
+    /// mean-velocity lead) 1-13 % too much drag at 8-12 cells per diameter, varying by up to
+    /// 10 % with the sphere's sub-cell position; isolated sphere at 8 cells per diameter:
+    /// Re = 10 +2.08 %, Re = 54 +3.71 %.
     Interpolated,
     /// Inside faces rigid, EVERY first-layer face (outside, with an inside neighbour along
     /// an axis, up to one cell out: Fadlun et al. 2000's forcing points) reconstructed from
     /// a quadratic profile along the grid line ([`WallProfile::Quadratic`]). An option, not
-    /// the default: in Stokes flow far better (array K within -3.5..+0.7 % and 0.2-1.9 %
-    /// spread over sub-cell positions at 8-12 cells per diameter, wall settling within
-    /// 2.4 %), but at finite Re worse at 8 cells per diameter (isolated sphere Re = 10
-    /// +3.64 %, Re = 54 +6.05 %), see [`crate::coupling::resolved`].
+    /// the default: in Stokes flow far better (array K within 2.3 % over sub-cell positions,
+    /// resolutions of 8-12 cells per diameter and steps; wall settling within 2.5 %), but at
+    /// finite Re worse at 8 cells per diameter (isolated sphere Re = 10 +3.64 %, Re = 54
+    /// +6.05 %; equal to the linear forcing from 12 cells per diameter), see
+    /// [`crate::coupling::resolved`].
     QuadraticInterpolated,
 }
 
@@ -231,6 +232,10 @@ impl IbCoupling {
         self.exchange
             .iter_mut()
             .for_each(|e| *e = MomentumExchange::default());
+        // Bulk velocity before the imposition (with mean-velocity forcing): what the
+        // imposition and its projection take from it is put back by the next predictor.
+        let forcing_axis = fluid.forcing_axis();
+        let bulk_before = forcing_axis.map(|a| fluid.bulk_velocity(a));
         for _pass in 0..self.forcing_passes.max(1) {
             {
                 let [u, v, w] = &mut fluid.velocity;
@@ -263,6 +268,10 @@ impl IbCoupling {
             }
             // Step 3: restore continuity.
             fluid.project(dt)?;
+        }
+        if let (Some(a), Some(before)) = (forcing_axis, bulk_before) {
+            let after = fluid.bulk_velocity(a);
+            fluid.set_mean_velocity_lead(before - after)?;
         }
 
         // Forces.

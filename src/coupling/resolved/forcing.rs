@@ -120,9 +120,9 @@ pub fn first_layer_slip(slip1: f64, slip2: Option<f64>, delta: f64, h: f64) -> f
 /// (control volume overlapping the sphere) a first-layer face 0.5-1 h from the surface
 /// is left free; [`ParticleCoverage::compute_faces_with_shell`] with a one-cell shell
 /// lists every first-layer face (Fadlun et al.'s forcing points). Imposed once per step
-/// after the fluid's projection, the steady state still carries an O(dt) splitting error
-/// (measured in [`crate::coupling::resolved`]); the covered fractions give the pressure
-/// force.
+/// after the fluid's projection, the steady state still depends on the step (with the
+/// quadratic profile by up to 1 % between dt and dt/4; measured in
+/// [`crate::coupling::resolved`]); the covered fractions give the pressure force.
 /// `scratch` holds the new values between the read and the write pass (reused).
 #[allow(clippy::too_many_arguments)]
 pub fn impose_interpolated(

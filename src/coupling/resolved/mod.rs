@@ -9,54 +9,73 @@
 //!    [`overlap`], instead of the seed's 1/8 of a cell per covered vertex);
 //! 3. a projection restores continuity.
 //!
-//! Three impositions ([`ForcingScheme`]): the seed's volume-fraction blend
-//! u <- (1 - alpha) u + alpha u_rb ([`forcing::impose_rigid_velocity`]); the default,
-//! the linear interpolated direct forcing on the covered faces (Fadlun et al. 2000,
-//! [`forcing::impose_interpolated`] with [`WallProfile::Linear`]); and, as an option, the
-//! quadratic interpolated forcing on every first-layer face ([`WallProfile::Quadratic`]):
-//! inside faces rigid, every outside face with an inside axis neighbour (up to one cell
-//! out) set from the quadratic profile through the surface and the next two faces along
-//! that grid line. It is far better in Stokes flow (below) but worse at finite Re at 8
-//! cells per diameter: isolated sphere (full-tier box) Re = 54: Cd 1.6019, +6.05 % against
-//! the FEM (linear: +3.71 %); Re = 10: Cd 4.4664, +3.64 % (linear: +2.08 %, gated at 3 %), so it
-//! is not the default: its wider stencil (the second face out sits 1.5-3 h from the
-//! surface) and the forced faces 0.5-1 h out over-drag where the boundary layer is about
-//! one cell thick (d / sqrt(Re) = 1.1 h at Re = 54).
+//! Three impositions ([`ForcingScheme`]; a scene picks one with `coupling.forcing`): the
+//! seed's volume-fraction blend u <- (1 - alpha) u + alpha u_rb
+//! ([`forcing::impose_rigid_velocity`]); the default, the linear interpolated direct forcing
+//! on the covered faces (Fadlun et al. 2000, [`forcing::impose_interpolated`] with
+//! [`WallProfile::Linear`]); and, as an option, the quadratic interpolated forcing on every
+//! first-layer face ([`WallProfile::Quadratic`]): inside faces rigid, every outside face
+//! with an inside axis neighbour (up to one cell out) set from the quadratic profile
+//! through the surface and the next two faces along that grid line.
 //!
-//! Why (measured 2026-12-15, `tests/resolved_ib_study.rs`, Stokes array against Zick &
-//! Homsy over five sub-cell positions of the centre): the blend gives K 7 % low at
-//! c = 0.125, 10 cells per diameter, and its steady state depends on dt. The linear
-//! forcing on the covered faces was 2-10 % high and varied by up to 9 % with the position
-//! (c = 0.216: means +7.4, +7.1, +2.1 %, spreads 3.4, 9.3, 4.6 % at d/h = 8.2, 9.7, 11.9):
-//! it leaves first-layer faces 0.5-1 h from the surface free (a smaller body there,
-//! depending on the cut), and forcing them too raised K to +4.7..+23.9 % because a linear
-//! profile through the surface and one face out under-predicts the first-layer velocity
-//! where the profile curves (gaps of 3-4 cells at c = 0.216: the body acts larger). The
-//! quadratic profile on the full first layer gives c = 0.125: means 0.0, +0.0, +0.0 %,
-//! spreads 1.2, 1.8, 0.8 %; c = 0.216: -2.8, -3.0, -1.5 %, spreads 1.9, 1.1, 0.2 %, at
-//! about the same cost (with it the quick rows array c = 0.216 at 10 cells per diameter
-//! would be -3.52 %, still over the 3 % bar, and wall settling d/a = 0.4 at 8.8 cells per
-//! diameter -1.49 %, passing); wall settling (Stokes, d/a = 0.4, three positions) v_w/v_t means
-//! -2.2, -1.7, -1.7 %, spreads 0.4, 0.4, 0.1 % at 8, 8.8, 9.6 cells per diameter (linear:
-//! -1.0, -3.3, -2.3 %, spreads 2.2, 0.8, 0.8 %). Neither more imposition + projection passes (multi-direct forcing, Luo et al.
-//! 2007: each raises K by 1-3 %) nor a cut-cell mass source in the projection (Kim, Kim &
-//! Choi 2001: neutral when cleared after the coupling's projection, since in Stokes flow
-//! the next step's projection removes any gradient it adds; -10..-40 % and position
-//! dependent when kept for the step's projection) nor imposing on the unprojected
-//! predictor velocity (Uhlmann 2005's order; +1..+2 % over the default, and unstable at
-//! c = 0.216, 8 cells per diameter) helped.
+//! With mean-velocity forcing (periodic arrays, zero-net-flux boxes) the coupling gives the
+//! fluid a lead ([`crate::fluid::FluidSolver::set_mean_velocity_lead`]): the bulk velocity
+//! the imposition and its projection removed in this step is added to the next predictor's
+//! target, so the field at the END of the coupled step carries the target flux. Without it
+//! the end-of-step superficial velocity was 0.3-2 % below the target in the Stokes arrays
+//! (the drag was then reported at a flux the flow did not have: half of the time-step
+//! dependence measured before). In the free-settling and wall boxes (solid fraction
+//! < 1e-3) it changes v by less than 1e-4.
 //!
-//! Time-step error (same study, 10 cells per diameter, the step at 1, 1/2 and 1/4 of the
-//! benchmark's 0.95 of the explicit viscous bound): K rises as dt falls, c = 0.125 means
-//! +0.04, +1.00, +1.50 %, c = 0.216 -2.95, -1.07, -0.13 % (the linear forcing alike:
-//! c = 0.216, 8 cells per diameter +7.4, +10.8, +12.7 %): an O(dt) splitting error of
-//! the once-per-step imposition of -1.5..-3 % at the benchmark's step. About half of it is
-//! the bulk momentum each imposition removes: the superficial velocity at the end of a
-//! step is 0.3-2 % below the target that the mean-velocity forcing holds in the
-//! predictor. At dt/4 the quadratic forcing's spatial error is left: c = 0.125: +2.0,
-//! +1.5, +1.0 % (spreads 1.5, 2.1, 0.9 %) at 8, 10, 12 cells per diameter; c = 0.216:
-//! +3.0 (spread 6.4 %: gaps of 2.8 cells), -0.1, +0.6 %. Forcing passes (4 or 8) do not
-//! remove the dt dependence (c = 0.216: -1.0 % at dt, -0.1 % at dt/2).
+//! Measured (2026-12-15, `tests/resolved_ib_study.rs`, with the lead; Stokes array against
+//! Zick & Homsy over five sub-cell positions of the centre, mean / spread; d/h = 8.2, 9.7,
+//! 11.9 at c = 0.216):
+//!
+//! | case | linear (default) | quadratic |
+//! |---|---|---|
+//! | c = 0.125, 8 cells/d | +6.9 / 2.9 % | +0.9 / 1.2 % |
+//! | c = 0.125, 10 cells/d | +1.0 / 6.6 % | +0.6 / 1.9 % |
+//! | c = 0.125, 12 cells/d | +3.3 / 3.3 % | +0.4 / 0.8 % |
+//! | c = 0.216, 8 cells/d | +10.5 / 3.6 % | -0.3 / 2.0 % |
+//! | c = 0.216, 10 cells/d | +9.2 / 9.7 % | -1.2 / 1.2 % |
+//! | c = 0.216, 12 cells/d | +3.3 / 4.7 % | -0.3 / 0.2 % |
+//!
+//! Time step at 1, 1/2, 1/4 of the benchmark's (10 cells/d): quadratic c = 0.125 means
+//! +0.6, +1.3, +1.7 %, c = 0.216 -1.2, -0.2, +0.3 % (largest |error| over the positions and
+//! steps 2.3 %); linear c = 0.216 +9.2, +10.7, +11.5 %: the linear forcing's error is
+//! spatial and grows as dt falls. Wall settling (Stokes, d/a = 0.4, three positions) v_w/v_t
+//! mean / spread: linear -1.0 / 2.2, -3.3 / 0.8, -2.3 / 0.8 % at 8, 8.8, 9.6 cells/d;
+//! quadratic -2.2 / 0.4, -1.7 / 0.4, -1.8 / 0.1 %.
+//!
+//! Why the linear forcing errs: it leaves first-layer faces 0.5-1 h from the surface free (a
+//! different body there, depending on the cut), and forcing them too with a linear profile
+//! raised K to +4.7..+23.9 % because a line through the surface and one face out
+//! under-predicts the first-layer velocity where the profile curves (the body acts larger);
+//! the quadratic profile on the full first layer removes both.
+//!
+//! Why the quadratic forcing is NOT the default: at finite Re it over-drags on 8 cells per
+//! diameter. Isolated sphere, full-tier box, 8 cells/d: Re = 54 Cd 1.6019, +6.05 % against
+//! the FEM (linear +3.71 %); Re = 10 Cd 4.4664, +3.64 % (linear +2.08 %, gated at 3 %).
+//! Convergence in a small box (periodic 5 d x 5 d cross-section, 3 d up- and 6 d
+//! downstream, Re = 54; Cd includes the box's blockage): linear 1.6379, 1.6218, 1.6015,
+//! quadratic 1.6775, 1.6197, 1.6107 at 8, 12, 16 cells/d; the step at half makes < 0.3 %
+//! (Re = 10, both). So the quadratic error at finite Re is spatial and closes by 12 cells/d:
+//! its stencil reaches 1.5-3 h from the surface, while the boundary layer is about one cell
+//! thick at 8 cells/d (d / sqrt(Re) = 1.1 h at Re = 54). Where the measure is a ratio or
+//! the sphere moves, the two are close: free settling from rest (Re_p = 7.4, 8 cells/d,
+//! periodic 8 d x 8 d x 12 d box, 0.12 s) v / v_t(CGW) - 1 = -4.04 % linear, -4.20 %
+//! quadratic; wake-drag quick (L/d = 2, 8 cells/d) trailing ratio 0.4933 linear, 0.4940
+//! quadratic (FEM 0.4796). Use `quadratic` for creeping flow (Re_p << 1, e.g. proppant in
+//! gelled fluids) and wherever the drag must not depend on where a particle sits in a
+//! cell; `linear` for fixed spheres at Re_p >= 10 on 8-10 cells per diameter.
+//!
+//! Measured and not kept: more imposition + projection passes (multi-direct forcing, Luo et
+//! al. 2007: each raises K by 1-3 %); a cut-cell mass source in the projection (Kim, Kim &
+//! Choi 2001: neutral when cleared after the coupling's projection, since in Stokes flow the
+//! next step's projection removes any gradient it adds; -10..-40 % and position dependent
+//! when kept for the step's projection); imposing on the unprojected predictor velocity
+//! (Uhlmann 2005's order; +1..+2 % over the default, and unstable at c = 0.216, 8 cells per
+//! diameter); the quadratic profile on the covered faces only (-6..0 %, position dependent).
 //!
 //! Run the fluid with the explicit viscous scheme: with Crank-Nicolson the implicit solve
 //! lets the fictitious interior exchange momentum within a step (K 35 % low at
