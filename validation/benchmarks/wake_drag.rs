@@ -8,6 +8,13 @@
 //! the seed compared with Zhu, Liang & Fan (1994) experiments, whose numbers are not in
 //! the stored material. Also reported: the seed's normalisation by the Dalla Valle drag
 //! (eqs 1.2-1.4), metric `drag-ratio-dallavalle`.
+//!
+//! Measured outside the suite (2026-12-15, the quick box, L/d = 2, [`drags`]): trailing
+//! ratio 0.4933 at 8 cells/d (+2.86 %, 85 s for both runs) and 0.5026 at 10 cells/d
+//! (+4.80 %, 646 s on the shared machine): it does NOT fall with refinement in the 5 d box,
+//! whose slip walls confine the wake (see [`geometry`]); 10 cells/d is too slow for the
+//! quick tier, so the refinement rows are the full tier's (12.5 d box, 8, 10, 16 cells/d;
+//! not yet run). The quadratic forcing option gives 0.4940 at 8 cells/d.
 
 use crate::correlations::DragLaw;
 use crate::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
