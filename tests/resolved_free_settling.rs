@@ -7,8 +7,10 @@
 //! resolved_free_settling -- --ignored free_sphere_reaches`): periodic 12 d x 12 d laterally
 //! (blockage 0.55 %), 16 d vertically with zero net flux, 0.12 s from rest
 //! (`free_settling::FULL_SIZE`).
-//! MEASURED: PASSES by a small margin: v = 0.04347 m/s vs v_t(CGW) = 0.04471 m/s (-2.76 %,
-//! Re_p = 7.25, fell 9.1 d, speed change over the last 10 % of the run 0.12 %). With
+//! MEASURED with the default quadratic forcing (2026-12-15, 2078 s on the shared machine):
+//! PASSES by a small margin: v = 0.04347 m/s vs v_t(CGW) = 0.04471 m/s (-2.78 %, fell 9.1 d,
+//! speed change over the last 10 % of the run 0.19 %); with the linear forcing (the default
+//! before): v = 0.04347 m/s (-2.76 %, Re_p = 7.25, last-10 % change 0.12 %). With
 //! W = 10 d it failed (-3.19 %): the lateral periodic images cost ~1.5 % at W = 10 d and
 //! still ~1 % at 12 d; the box study is in `validation/benchmarks/free_settling.rs`.
 
@@ -41,8 +43,9 @@ fn free_sphere_reaches_the_clift_grace_weber_terminal_velocity_at_10_cells_per_d
 /// in the Stokes limit, where the box effect is known exactly: a free sphere settling in a
 /// periodic cube of solid fraction 0.064 (box 2.0 d, 20 cells per side, d/h = 9.93)
 /// settles at v_Stokes / K with K = 2.81 (Zick & Homsy 1982). Within 3 %.
-/// (Measured for the fixed array at this resolution: -1.0 % to +3.3 % depending on the
-/// sphere's position within a cell; this sphere sits a quarter cell off a grid node.)
+/// (Measured with the default quadratic forcing: K = 2.833, +0.8 %; for the fixed array at
+/// this resolution the linear forcing gave -1.0 % to +3.3 % depending on the sphere's
+/// position within a cell; this sphere sits a quarter cell off a grid node.)
 #[test]
 fn free_sphere_in_a_periodic_array_settles_at_the_zick_homsy_velocity() {
     use proppant::validation::benchmarks::free_settling::run_free_array;

@@ -178,7 +178,7 @@ fn coupling_velocity_sampling_is_optional_and_checked() {
     }
 }
 
-/// `coupling.forcing` of a resolved scene: optional (default `linear`), `quadratic` and
+/// `coupling.forcing` of a resolved scene: optional (default `quadratic`), `linear` and
 /// `volume-fraction` select the other IB impositions; anything else is an error naming the
 /// value and the allowed ones.
 #[test]
@@ -192,10 +192,10 @@ fn resolved_coupling_forcing_is_optional_and_checked() {
         let sim = build(&scene, &path).unwrap();
         sim.resolved.unwrap().ib.forcing
     };
-    assert_eq!(scheme(&example), ForcingScheme::Interpolated);
+    assert_eq!(scheme(&example), ForcingScheme::QuadraticInterpolated);
     assert_eq!(
-        scheme(&with("forcing = \"quadratic\"")),
-        ForcingScheme::QuadraticInterpolated
+        scheme(&with("forcing = \"linear\"")),
+        ForcingScheme::Interpolated
     );
     assert_eq!(
         scheme(&with("forcing = \"volume-fraction\"")),

@@ -26,18 +26,26 @@ const KNOWN_FAILURES: &[(&str, &str, &str, &str)] = &[
         "x/d=3.33",
         "mean-error-pct-abs",
     ),
-    // IB drag at solid fraction 0.216, 10 cells/d, default (linear) forcing: 8.7 % high
-    // (bar 3 %); the linear forcing is 1-13 % high at 8-12 cells/d depending on where the
-    // surface cuts the grid (issue 7). The quadratic option passes it (-1.8 %, row
-    // `array c=0.216 quadratic`) but is worse at finite Re on 8 cells/d.
-    ("ib-drag-verification", "array c=0.216", "x/d=0.1", "K"),
-    // Wall settling, Stokes limit, d/a = 0.4 at 8.8 cells/d: v_w/v_t 3.4 % below Faxen (bar
-    // 3 %). Box (0.1 %) and convergence (0.03 %) are measured small; the IB sphere drags
-    // 0-3.5 % too much at 8-10 cells/d depending on the resolution and on where the centre
-    // sits within a cell (8 and 9.6 cells/d pass at +0.4 % and -1.9 %; issue 7). The
-    // quadratic option passes it (-1.5 %, row `stokes d/a=0.4 quadratic`) but is worse at
-    // finite Re on 8 cells/d.
-    ("wall-settling", "stokes d/a=0.4", "x/d=0.1136", "vw/vt"),
+    // IB drag at solid fraction 0.216, 10 cells/d, with the linear forcing option: 8.7 %
+    // high (bar 3 %); the linear forcing is 1-13 % high at 8-12 cells/d depending on where
+    // the surface cuts the grid (issue 7). The default quadratic forcing passes it (-1.8 %).
+    (
+        "ib-drag-verification",
+        "array c=0.216 linear",
+        "x/d=0.1",
+        "K",
+    ),
+    // Wall settling, Stokes limit, d/a = 0.4 at 8.8 cells/d, with the linear forcing option:
+    // v_w/v_t 3.4 % below Faxen (bar 3 %). Box (0.1 %) and convergence (0.03 %) are measured
+    // small; the linear-forcing sphere drags 0-3.5 % too much at 8-10 cells/d depending on
+    // the resolution and on where the centre sits within a cell (8 and 9.6 cells/d pass at
+    // +0.4 % and -2.0 %; issue 7). The default quadratic forcing passes it (-1.5 %).
+    (
+        "wall-settling",
+        "stokes d/a=0.4 linear",
+        "x/d=0.1136",
+        "vw/vt",
+    ),
 ];
 
 fn is_known_failure(r: &proppant::validation::Row) -> bool {

@@ -274,7 +274,7 @@ pub enum Coupling {
     Resolved {
         #[serde(default = "default_interval")]
         interval: usize,
-        /// How the rigid-body velocity is imposed (default `linear`).
+        /// How the rigid-body velocity is imposed (default `quadratic`).
         #[serde(default)]
         forcing: IbForcing,
     },
@@ -287,12 +287,13 @@ pub enum Coupling {
 pub enum IbForcing {
     /// The seed's covered-volume-fraction blend (Hager 2014).
     VolumeFraction,
-    /// Linear interpolated direct forcing on the covered faces (Fadlun et al. 2000); best at
-    /// finite Re_p on 8-10 cells per diameter.
-    #[default]
+    /// Linear interpolated direct forcing on the covered faces (Fadlun et al. 2000): less
+    /// drag error for a FIXED sphere at Re_p >= 10 on 8-10 cells per diameter, but 1-13 %
+    /// high and position dependent in creeping flow.
     Linear,
-    /// Quadratic interpolated forcing on every first-layer face; best in creeping flow
-    /// (Re_p << 1), worse than `linear` at Re_p >= 10 on 8 cells per diameter.
+    /// Quadratic interpolated forcing on every first-layer face (the default): within 2.5 %
+    /// in creeping flow wherever the sphere sits in a cell.
+    #[default]
     Quadratic,
 }
 

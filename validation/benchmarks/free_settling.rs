@@ -36,8 +36,11 @@
 //! not-quite-terminal by ~0.1-0.2 %, and the Clift-Grace-Weber correlation's own scatter;
 //! the independent FEM drag is 1.2 % above it at Re = 10).
 //!
-//! The full-size configuration ([`FULL_SIZE`]) is W = 12 d, H = 16 d: -2.76 % at 10 cells/d,
-//! within the 3 % bar by 0.24 % (2.3 million cells, 64 min on the loaded shared machine).
+//! The full-size configuration ([`FULL_SIZE`]) is W = 12 d, H = 16 d: -2.76 % at 10 cells/d
+//! with the linear forcing, within the 3 % bar by 0.24 % (2.3 million cells, 64 min on the
+//! loaded shared machine), and -2.78 % with the quadratic forcing, the default since
+//! 2026-12-15 (35 min). The table above is the linear forcing's; at 8 cells/d in a periodic
+//! 8 d x 8 d x 12 d box the two give -4.04 % (linear) and -4.20 % (quadratic).
 
 use crate::correlations::{terminal_velocity, DragLaw, SettlingSphere};
 use crate::coupling::resolved::{step_free_spheres, FreeSphere, FreeSphereBuffers, IbCoupling};

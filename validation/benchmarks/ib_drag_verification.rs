@@ -7,15 +7,16 @@
 //!   driven by a uniform pressure gradient that holds the bulk velocity (mean-velocity
 //!   forcing, with the coupling's lead so that the field at the end of each coupled step
 //!   carries the target flux, see [`crate::coupling::resolved`]), and marched to a steady
-//!   state; rows for the default linear forcing (`array c=<c>`) and for the quadratic option
-//!   (`array c=<c> quadratic`), both gated at 3 % at 10 cells per diameter;
+//!   state; rows for the default quadratic forcing (`array c=<c>`) and for the linear option
+//!   (`array c=<c> linear`), both gated at 3 % at 10 cells per diameter;
 //! - an isolated fixed sphere in a uniform stream at Re_p = 1, 10, 54, 100 (full tier)
 //!   against the independent FEM solution (`reference-data/isolated_sphere_cd_computed.csv`),
 //!   in a 10 d x 10 d cross-section (blockage 0.8 %) with periodic sides, 5 d upstream and
-//!   15 d downstream ([`ISOLATED_FULL`]); gated at 3 % at 8 cells per diameter. Measured
-//!   (2026-12-15, the default linear interpolated forcing on the covered faces; Cd, error
-//!   against the FEM, steps to steady; with the optional quadratic first-layer forcing at 8
-//!   cells per diameter: Re = 54 1.6019, +6.05 %, Re = 10 4.4664, +3.64 %): 8 cells per diameter:
+//!   15 d downstream ([`ISOLATED_FULL`], the default quadratic forcing); gated at 3 % at 8
+//!   cells per diameter. Measured (2026-12-15): with the quadratic forcing at 8 cells per
+//!   diameter Re = 54 1.6019 (+6.05 %), Re = 10 4.4664 (+3.64 %): both over the bar; with
+//!   the linear forcing (the default then; Cd, error against the FEM, steps to steady):
+//!   8 cells per diameter:
 //!   Re = 10: 4.3991 (+2.08 %, 2200), Re = 54: 1.5665 (+3.71 %, 750), Re = 100: 1.1651
 //!   (+7.06 %, 750); 10 cells per diameter: Re = 54: 1.5418 (+2.07 %, 900), Re = 100:
 //!   1.1261 (+3.48 %, 950); 12 cells per diameter: Re = 54: 1.5523 (+2.77 %, 1100). The
@@ -132,7 +133,7 @@ pub fn run_array(c: f64, nominal_cells: f64, max_steps: usize) -> Result<ArrayRu
         max_steps,
         [0.0; 3],
         1.0,
-        ForcingScheme::Interpolated,
+        ForcingScheme::default(),
     )
 }
 
@@ -260,7 +261,7 @@ pub struct IsolatedSetup {
     /// (after a third of the run).
     pub tolerance: f64,
     pub window: usize,
-    /// The IB forcing (the benchmark: the default, [`ForcingScheme::Interpolated`]).
+    /// The IB forcing (the benchmark: the default, [`ForcingScheme::QuadraticInterpolated`]).
     pub forcing: ForcingScheme,
 }
 
@@ -278,7 +279,7 @@ pub const ISOLATED_FULL: IsolatedSetup = IsolatedSetup {
     flow_throughs: 3.0,
     tolerance: 1e-4,
     window: 50,
-    forcing: ForcingScheme::Interpolated,
+    forcing: ForcingScheme::QuadraticInterpolated,
 };
 
 /// Result of one isolated-sphere run.
@@ -407,8 +408,8 @@ impl Benchmark for IbDragVerification {
          blockage) against an independent FEM solution; and (full tier) the terminal velocity of a free \
          sphere settling from rest (d = 0.5 mm, rho_p = 2600, mu = 0.003) against the \
          Clift-Grace-Weber drag. Forcing: interpolated direct forcing on the \
-         MAC faces (default: linear profile on the covered first-layer faces; array rows marked \
-         `quadratic`: the quadratic profile on every first-layer face), force by momentum exchange."
+         MAC faces (default: quadratic profile on every first-layer face; array rows marked \
+         `linear`: the linear profile on the covered first-layer faces), force by momentum exchange."
     }
     fn references(&self) -> Vec<Reference> {
         vec![
@@ -441,10 +442,10 @@ impl Benchmark for IbDragVerification {
             Tier::Full => &[0.001, 0.01, 0.027, 0.064, 0.125, 0.216, 0.343],
         };
         let references = array_references();
-        // The default forcing, then the quadratic option (case suffix ` quadratic`).
+        // The default (quadratic) forcing, then the linear option (case suffix ` linear`).
         let schemes = [
-            (ForcingScheme::Interpolated, ""),
-            (ForcingScheme::QuadraticInterpolated, " quadratic"),
+            (ForcingScheme::QuadraticInterpolated, ""),
+            (ForcingScheme::Interpolated, " linear"),
         ];
         let cases = schemes
             .iter()
@@ -637,16 +638,28 @@ impl Benchmark for IbDragVerification {
         let mut labels: Vec<&str> = rows.iter().map(|r| r.resolution.as_str()).collect();
         labels.sort();
         labels.dedup();
-        for label in labels {
+        // Case `array c=<c>[ linear]`: one series per forcing and resolution.
+        let fraction = |case: &str| -> Option<f64> {
+            case.strip_prefix("array c=")?
+                .split_whitespace()
+                .next()?
+                .parse()
+                .ok()
+        };
+        for (label, suffix) in labels.iter().flat_map(|l| [(*l, ""), (*l, " linear")]) {
             let mut pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| r.resolution == label && r.metric == "K")
-                .filter_map(|r| Some((r.case.strip_prefix("array c=")?.parse().ok()?, r.value)))
+                .filter(|r| {
+                    r.resolution == label
+                        && r.metric == "K"
+                        && r.case.ends_with(" linear") != suffix.is_empty()
+                })
+                .filter_map(|r| Some((fraction(&r.case)?, r.value)))
                 .collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             if !pts.is_empty() {
                 fig.series.push(Series::new(
-                    format!("IB {label}"),
+                    format!("IB{suffix} {label}"),
                     pts,
                     SeriesStyle::LineMarkers,
                 ));

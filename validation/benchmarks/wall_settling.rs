@@ -9,8 +9,8 @@
 //!   diffusion, a^2 / nu, not the box). v_w/v_t = 3 pi mu d U / F, against Faxen's
 //!   mid-plane series (`reference-data/faxen_midplane_series_computed.csv`) at the realised
 //!   d/a, gated at 3 % for d/a <= 0.4 (issue 7), reported above; rows for the default
-//!   linear forcing (`stokes d/a=<v>`) and for the quadratic option (`stokes d/a=<v>
-//!   quadratic`).
+//!   quadratic forcing (`stokes d/a=<v>`) and for the linear option (`stokes d/a=<v>
+//!   linear`).
 //!
 //!   Box: only the half gap below the mid-plane is meshed (slip plane there: the mirror
 //!   symmetry; equal to the full gap to round-off, `tests/resolved_wall_settling.rs`),
@@ -32,7 +32,7 @@
 //!   along x and z gives 0.6314 / 0.6176 at 8 cells per diameter, 0.6077 / 0.6111 at 8.8
 //!   (0.6074 at a quarter cell), 0.6166 / 0.6117 at 9.6 with the linear interpolated
 //!   forcing on the covered faces (0-3.5 % too much drag, not monotone in the resolution).
-//!   With the quadratic first-layer forcing (an option,
+//!   With the quadratic first-layer forcing (the default since 2026-12-15,
 //!   [`crate::coupling::resolved`]), over the positions 0, (1/4, 0), (1/2, 1/2) cells:
 //!   -2.40 / -2.13 / -2.01 % against Faxen at 8, -1.49 / -1.69 / -1.91 % at 8.8 and
 //!   -1.80 / -1.76 / -1.67 % at 9.6 cells per diameter (`tests/resolved_ib_study.rs`):
@@ -72,7 +72,7 @@ pub const LATERAL_OVER_GAP: f64 = 2.1;
 /// run_to_steady tolerance of the Stokes runs (measured: 1e-4 against 2e-5 changes
 /// v_w/v_t by 0.03 % at d/a = 0.4, 8 cells per diameter, 0.05 % with the centre off-node).
 pub const STEADY_TOLERANCE: f64 = 1e-4;
-const QUICK_NOTE: &str = "Quick tier: Stokes limit, default linear and optional quadratic forcing, at d/a = 0.4 (gated) and 0.5 (reported: Faxen's \
+const QUICK_NOTE: &str = "Quick tier: Stokes limit, default quadratic and optional linear forcing, at d/a = 0.4 (gated) and 0.5 (reported: Faxen's \
      series is ~3 % off the exact value there; the gap rounds up to 9 and 10 half-gap cells at 8.8 \
      and 9.6 cells per diameter, so d/a = 0.489 and 0.48 there, compared at the realised value), \
      at 8, 8.8 and 9.6 cells per diameter (half gap 10, 11, 12 cells at d/a = 0.4: exactly 0.4), \
@@ -152,7 +152,8 @@ pub struct StokesSetup {
     /// run_to_steady tolerance: largest force change over one 50-step window, relative.
     pub tolerance: f64,
     pub max_steps: usize,
-    /// The IB forcing (the benchmark: the default, [`ForcingScheme::Interpolated`]).
+    /// The IB forcing (the benchmark: both, the default [`ForcingScheme::QuadraticInterpolated`]
+    /// and [`ForcingScheme::Interpolated`]).
     pub forcing: ForcingScheme,
 }
 
@@ -368,10 +369,10 @@ impl Benchmark for WallSettling {
             Tier::Quick => &[0.4, 0.5],
             Tier::Full => &[0.3, 0.4, 0.5, 0.7, 0.9],
         };
-        // The default forcing, then the quadratic option (case suffix ` quadratic`).
+        // The default (quadratic) forcing, then the linear option (case suffix ` linear`).
         let schemes = [
-            (ForcingScheme::Interpolated, ""),
-            (ForcingScheme::QuadraticInterpolated, " quadratic"),
+            (ForcingScheme::QuadraticInterpolated, ""),
+            (ForcingScheme::Interpolated, " linear"),
         ];
         let cases = schemes
             .iter()
@@ -476,7 +477,7 @@ impl Benchmark for WallSettling {
         let mut labels: Vec<&str> = rows.iter().map(|r| r.resolution.as_str()).collect();
         labels.sort();
         labels.dedup();
-        // Case `<kind> d/a=<v>[ quadratic]`: one series per kind, forcing and resolution.
+        // Case `<kind> d/a=<v>[ linear]`: one series per kind, forcing and resolution.
         let d_over_a = |case: &str| -> Option<f64> {
             case.split("d/a=")
                 .nth(1)?
@@ -486,13 +487,13 @@ impl Benchmark for WallSettling {
                 .ok()
         };
         for label in labels {
-            for (kind, forcing) in [("stokes", ""), ("stokes", " quadratic"), ("re7", "")] {
+            for (kind, forcing) in [("stokes", ""), ("stokes", " linear"), ("re7", "")] {
                 let mut pts: Vec<(f64, f64)> = rows
                     .iter()
                     .filter(|r| {
                         r.resolution == label
                             && r.case.starts_with(kind)
-                            && r.case.ends_with("quadratic") != forcing.is_empty()
+                            && r.case.ends_with(" linear") != forcing.is_empty()
                     })
                     .filter_map(|r| Some((d_over_a(&r.case)?, r.value)))
                     .collect();

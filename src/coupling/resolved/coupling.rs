@@ -47,25 +47,27 @@ pub fn fluid_layouts(fluid: &FluidSolver) -> MacLayouts {
 }
 
 /// How the rigid-body velocity is imposed on the covered faces.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ForcingScheme {
     /// The seed's weighting: u <- (1 - alpha) u + alpha u_rb once per step (Hager 2014).
     /// Its steady state depends on dt through the cut faces (they relax by alpha per step).
     VolumeFraction,
     /// Inside faces rigid, the covered faces of the first outside layer linearly
-    /// interpolated (Fadlun et al. 2000). The default. Measured (Stokes array, with the
+    /// interpolated (Fadlun et al. 2000). An option (the default until 2026-12-15). Measured (Stokes array, with the
     /// mean-velocity lead) 1-13 % too much drag at 8-12 cells per diameter, varying by up to
     /// 10 % with the sphere's sub-cell position; isolated sphere at 8 cells per diameter:
     /// Re = 10 +2.08 %, Re = 54 +3.71 %.
     Interpolated,
     /// Inside faces rigid, EVERY first-layer face (outside, with an inside neighbour along
     /// an axis, up to one cell out: Fadlun et al. 2000's forcing points) reconstructed from
-    /// a quadratic profile along the grid line ([`WallProfile::Quadratic`]). An option, not
-    /// the default: in Stokes flow far better (array K within 2.3 % over sub-cell positions,
-    /// resolutions of 8-12 cells per diameter and steps; wall settling within 2.5 %), but at
-    /// finite Re worse at 8 cells per diameter (isolated sphere Re = 10 +3.64 %, Re = 54
+    /// a quadratic profile along the grid line ([`WallProfile::Quadratic`]). The default: in
+    /// Stokes flow far better than the linear forcing (array K within 2.3 % over sub-cell
+    /// positions, resolutions of 8-12 cells per diameter and steps; wall settling within
+    /// 2.5 %), as good for a settling sphere and the wake ratio, but worse for a fixed
+    /// isolated sphere at finite Re on 8 cells per diameter (Re = 10 +3.64 %, Re = 54
     /// +6.05 %; equal to the linear forcing from 12 cells per diameter), see
     /// [`crate::coupling::resolved`].
+    #[default]
     QuadraticInterpolated,
 }
 
@@ -159,7 +161,7 @@ impl IbCoupling {
             gravity: [0.0; 3],
             far_field_velocity: [0.0; 3],
             forcing_passes: 1,
-            forcing: ForcingScheme::Interpolated,
+            forcing: ForcingScheme::default(),
             scratch: Vec::new(),
             coverage: Vec::new(),
             covered_at: Vec::new(),

@@ -11,12 +11,13 @@
 //!
 //! Three impositions ([`ForcingScheme`]; a scene picks one with `coupling.forcing`): the
 //! seed's volume-fraction blend u <- (1 - alpha) u + alpha u_rb
-//! ([`forcing::impose_rigid_velocity`]); the default, the linear interpolated direct forcing
-//! on the covered faces (Fadlun et al. 2000, [`forcing::impose_interpolated`] with
-//! [`WallProfile::Linear`]); and, as an option, the quadratic interpolated forcing on every
+//! ([`forcing::impose_rigid_velocity`]); the linear interpolated direct forcing on the
+//! covered faces (Fadlun et al. 2000, [`forcing::impose_interpolated`] with
+//! [`WallProfile::Linear`]); and the default, the quadratic interpolated forcing on every
 //! first-layer face ([`WallProfile::Quadratic`]): inside faces rigid, every outside face
 //! with an inside axis neighbour (up to one cell out) set from the quadratic profile
-//! through the surface and the next two faces along that grid line.
+//! through the surface and the next two faces along that grid line. (The linear forcing
+//! was the default until 2026-12-15; the table below is why it no longer is.)
 //!
 //! With mean-velocity forcing (periodic arrays, zero-net-flux boxes) the coupling gives the
 //! fluid a lead ([`crate::fluid::FluidSolver::set_mean_velocity_lead`]): the bulk velocity
@@ -31,7 +32,7 @@
 //! Zick & Homsy over five sub-cell positions of the centre, mean / spread; d/h = 8.2, 9.7,
 //! 11.9 at c = 0.216):
 //!
-//! | case | linear (default) | quadratic |
+//! | case | linear | quadratic (default) |
 //! |---|---|---|
 //! | c = 0.125, 8 cells/d | +6.9 / 2.9 % | +0.9 / 1.2 % |
 //! | c = 0.125, 10 cells/d | +1.0 / 6.6 % | +0.6 / 1.9 % |
@@ -53,7 +54,7 @@
 //! under-predicts the first-layer velocity where the profile curves (the body acts larger);
 //! the quadratic profile on the full first layer removes both.
 //!
-//! Why the quadratic forcing is NOT the default: at finite Re it over-drags on 8 cells per
+//! Where the quadratic forcing is worse: a FIXED sphere at finite Re on 8 cells per
 //! diameter. Isolated sphere, full-tier box, 8 cells/d: Re = 54 Cd 1.6019, +6.05 % against
 //! the FEM (linear +3.71 %); Re = 10 Cd 4.4664, +3.64 % (linear +2.08 %, gated at 3 %).
 //! Convergence in a small box (periodic 5 d x 5 d cross-section, 3 d up- and 6 d
@@ -65,9 +66,10 @@
 //! the sphere moves, the two are close: free settling from rest (Re_p = 7.4, 8 cells/d,
 //! periodic 8 d x 8 d x 12 d box, 0.12 s) v / v_t(CGW) - 1 = -4.04 % linear, -4.20 %
 //! quadratic; wake-drag quick (L/d = 2, 8 cells/d) trailing ratio 0.4933 linear, 0.4940
-//! quadratic (FEM 0.4796). Use `quadratic` for creeping flow (Re_p << 1, e.g. proppant in
-//! gelled fluids) and wherever the drag must not depend on where a particle sits in a
-//! cell; `linear` for fixed spheres at Re_p >= 10 on 8-10 cells per diameter.
+//! quadratic (FEM 0.4796). So the default is `quadratic` (creeping flow, e.g. proppant in
+//! gelled fluids, and a drag that does not depend on where a particle sits in a cell);
+//! `linear` (`coupling.forcing = "linear"`) gives less error for fixed spheres at
+//! Re_p >= 10 on 8-10 cells per diameter.
 //!
 //! Measured and not kept: more imposition + projection passes (multi-direct forcing, Luo et
 //! al. 2007: each raises K by 1-3 %); a cut-cell mass source in the projection (Kim, Kim &
