@@ -112,7 +112,7 @@ fn ib_sub_cell_position_study() {
 }
 
 /// One isolated-sphere row of the full tier (ignored): `PROPPANT_ISOLATED="re,cells"`
-/// (default 54, 8) in the full-tier box (`ISOLATED_FULL`), with the default forcing or,
+/// (default 54, 8) in the full-tier box (`ISOLATED_FULL`), with the linear forcing or,
 /// if `PROPPANT_QUADRATIC` is set, the quadratic first-layer forcing; prints Cd against
 /// the FEM.
 #[test]
