@@ -1,7 +1,8 @@
 //! Cheap properties of the `wall-settling` Stokes-limit machinery
 //! (`validation/benchmarks/wall_settling.rs`), plus the box study (ignored; run with
 //! `PROPPANT_WS="d_over_a,cells,Lx_over_a,aspect,half(0/1),tolerance,max_steps[,offset_x,offset_z]" cargo test
-//! --release --test resolved_wall_settling -- --ignored --nocapture`).
+//! --release --test resolved_wall_settling -- --ignored --nocapture`; the default forcing, or the
+//! linear one with `PROPPANT_WS_LINEAR` set).
 
 use proppant::coupling::resolved::ForcingScheme;
 use proppant::validation::benchmarks::wall_settling::{
@@ -108,7 +109,12 @@ fn wall_settling_box_study() {
         tolerance: v[5],
         max_steps: v[6] as usize,
         node_offset: [*v.get(7).unwrap_or(&0.0), *v.get(8).unwrap_or(&0.0)],
-        forcing: ForcingScheme::Interpolated,
+        // The default forcing, or the linear one with PROPPANT_WS_LINEAR set.
+        forcing: if std::env::var("PROPPANT_WS_LINEAR").is_ok() {
+            ForcingScheme::Interpolated
+        } else {
+            ForcingScheme::default()
+        },
     };
     let t = std::time::Instant::now();
     let out = stokes_ratio(setup).unwrap();
