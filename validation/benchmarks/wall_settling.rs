@@ -43,7 +43,9 @@
 //!   v_w/v_t 0.6401 vs Faxen 0.6408 there (-0.11 %), 2450 steps, 11 s; at 20 cells per
 //!   diameter (d/a = 0.4, Lx = 2.52a): 0.6231 vs 0.6288 (-0.91 %), 7800 steps, 407 s. The
 //!   errors against Faxen differ by 0.8 % (the seed's claim: < 2 %), though the two runs
-//!   are not at the same realised d/a and box.
+//!   are not at the same realised d/a and box. With the quadratic forcing (the default
+//!   since; same boxes): 0.6300 (-1.69 %, 2400 steps, 10 s) and 0.6229 (-0.94 %, 7800
+//!   steps, 490 s): they differ by 0.75 %.
 //! - `re7 d/a=<v>` (full tier): the seed's free settling (rho_p = 2600, mu = 0.003) from
 //!   rest in the seed's closed 5 mm x 6 mm box (slip x and z faces, Table 4.6), v_w / v_t
 //!   with v_t the Clift-Grace-Weber terminal velocity, reported against Novotny's f_w (seed
