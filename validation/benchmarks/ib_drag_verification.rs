@@ -14,7 +14,8 @@
 //!   in a 10 d x 10 d cross-section (blockage 0.8 %) with periodic sides, 5 d upstream and
 //!   15 d downstream ([`ISOLATED_FULL`], the default quadratic forcing); gated at 3 % at 8
 //!   cells per diameter. Measured (2026-12-15): with the quadratic forcing at 8 cells per
-//!   diameter Re = 54 1.6019 (+6.05 %), Re = 10 4.4664 (+3.64 %): both over the bar; with
+//!   diameter Re = 54 1.6019 (+6.05 %), Re = 10 4.4664 (+3.64 %): both over the bar; at 10
+//!   cells per diameter Re = 54 1.5660 (+3.68 %, 900 steps, 692 s); with
 //!   the linear forcing (the default then; Cd, error against the FEM, steps to steady):
 //!   8 cells per diameter:
 //!   Re = 10: 4.3991 (+2.08 %, 2200), Re = 54: 1.5665 (+3.71 %, 750), Re = 100: 1.1651

@@ -56,7 +56,8 @@
 //!
 //! Where the quadratic forcing is worse: a FIXED sphere at finite Re on 8 cells per
 //! diameter. Isolated sphere, full-tier box, 8 cells/d: Re = 54 Cd 1.6019, +6.05 % against
-//! the FEM (linear +3.71 %); Re = 10 Cd 4.4664, +3.64 % (linear +2.08 %, gated at 3 %).
+//! the FEM (linear +3.71 %); Re = 10 Cd 4.4664, +3.64 % (linear +2.08 %, gated at 3 %); at
+//! 10 cells/d Re = 54 Cd 1.5660, +3.68 % (linear +2.07 %).
 //! Convergence in a small box (periodic 5 d x 5 d cross-section, 3 d up- and 6 d
 //! downstream, Re = 54; Cd includes the box's blockage): linear 1.6379, 1.6218, 1.6015,
 //! quadratic 1.6775, 1.6197, 1.6107 at 8, 12, 16 cells/d; the step at half makes < 0.3 %
