@@ -174,3 +174,21 @@ fn isolated_sphere_periodic_sides_match_slip_walls() {
         "periodic {periodic:?} vs slip {slip:?}"
     );
 }
+
+/// The wake-drag box: with both spheres on the axis, periodic sides (the benchmark's, for
+/// the FFT pressure solve) give the slip-walled flow.
+#[test]
+fn tandem_periodic_sides_match_slip_walls() {
+    use proppant::validation::benchmarks::ib_drag_verification::Lateral;
+    use proppant::validation::benchmarks::wake_drag::drags_with;
+    use proppant::validation::Tier;
+    let run = |lateral| drags_with(Tier::Quick, 8.0, Some(2.0), 1.0, lateral, 30).unwrap();
+    let (periodic, slip) = (run(Lateral::Periodic), run(Lateral::Slip));
+    assert_eq!(periodic.len(), 2);
+    for (p, s) in periodic.iter().zip(&slip) {
+        assert!(
+            *s > 0.0 && ((p - s) / s).abs() < 1e-9,
+            "periodic {periodic:?} vs slip {slip:?}"
+        );
+    }
+}

@@ -10,12 +10,15 @@
 //! (eqs 1.2-1.4), metric `drag-ratio-dallavalle`.
 //!
 //! Measured outside the suite (2026-12-15, the quick box, L/d = 2, [`drags`]): trailing
-//! ratio 0.4933 at 8 cells/d (+2.86 %, 85 s for both runs) and 0.5026 at 10 cells/d
-//! (+4.80 %, 646 s on the shared machine): it does NOT fall with refinement in the 5 d box,
-//! whose slip walls confine the wake (see [`geometry`]); 10 cells/d is too slow for the
-//! quick tier, so the refinement rows are the full tier's (12.5 d box, 8, 10, 16 cells/d;
-//! not yet run). The quadratic forcing option gives 0.4940 at 8 cells/d.
+//! ratio with the linear forcing 0.4933 at 8 cells/d (+2.86 %, 85 s for both runs, slip
+//! sides) and 0.5026 at 10 cells/d (+4.80 %, 646 s on the loaded machine): it does NOT
+//! fall with refinement in the 5 d box, whose slip walls confine the wake (see
+//! [`geometry`]). The quadratic forcing (the default) gives 0.4940 at 8 cells/d. Periodic
+//! sides (the same flow, FFT pressure solve) made the runs 3x faster, so the quick tier
+//! reports 10 cells/d too (not gated); the full tier (12.5 d box, 8, 10, 16 cells/d) is the
+//! refinement study.
 
+use super::ib_drag_verification::Lateral;
 use crate::correlations::DragLaw;
 use crate::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
 use crate::fluid::{Boundaries, FaceBc, FluidSolver, Grid, InletProfile, ViscousScheme};
@@ -61,8 +64,31 @@ fn geometry(tier: Tier) -> (f64, f64, f64) {
     }
 }
 
-/// Steady drag [N] on each sphere at the given centre offsets along x (from the first).
+/// Steady drag [N] on each sphere at the given centre offsets along x (from the first),
+/// in the slip-walled box computed with periodic sides: with both spheres on the box axis
+/// the mid-planes between periodic images are mirror planes, so the flow is the slip-walled
+/// one (test `tandem_periodic_sides_match_slip_walls`), and the pressure solve is the FFT
+/// line solver instead of multigrid.
 pub fn drags(tier: Tier, cells: f64, spacing: Option<f64>, flow_throughs: f64) -> Result<Vec<f64>> {
+    drags_with(
+        tier,
+        cells,
+        spacing,
+        flow_throughs,
+        Lateral::Periodic,
+        usize::MAX,
+    )
+}
+
+/// As [`drags`] with the lateral faces given and at most `max_steps` steps.
+pub fn drags_with(
+    tier: Tier,
+    cells: f64,
+    spacing: Option<f64>,
+    flow_throughs: f64,
+    lateral: Lateral,
+    max_steps: usize,
+) -> Result<Vec<f64>> {
     let (width, upstream, downstream) = geometry(tier);
     let h = DIAMETER / cells;
     let speed = REYNOLDS * VISCOSITY / (DENSITY * DIAMETER);
@@ -75,7 +101,11 @@ pub fn drags(tier: Tier, cells: f64, spacing: Option<f64>, flow_throughs: f64) -
         h,
         [0.0; 3],
     )?;
-    let mut faces: [FaceBc; 6] = std::array::from_fn(|_| FaceBc::Slip);
+    let side = match lateral {
+        Lateral::Slip => FaceBc::Slip,
+        Lateral::Periodic => FaceBc::Periodic,
+    };
+    let mut faces: [FaceBc; 6] = std::array::from_fn(|_| side.clone());
     faces[0] = FaceBc::Inlet(InletProfile::Uniform(speed));
     faces[1] = FaceBc::Outlet;
     let mut fluid = FluidSolver::new(grid, Boundaries { faces }, DENSITY, VISCOSITY)?;
@@ -93,7 +123,7 @@ pub fn drags(tier: Tier, cells: f64, spacing: Option<f64>, flow_throughs: f64) -
     ib.far_field_velocity = [speed, 0.0, 0.0];
     // Half the initial CFL bound: the flow speeds up around the spheres.
     let dt = 0.45 * fluid.stable_dt(0.5);
-    let max_steps = (flow_throughs * e[0] / speed / dt).ceil() as usize;
+    let max_steps = ((flow_throughs * e[0] / speed / dt).ceil() as usize).min(max_steps);
     let result = run_to_steady(
         &mut fluid,
         &mut ib,
@@ -137,7 +167,7 @@ impl Benchmark for WakeDrag {
     }
     fn resolutions(&self, tier: Tier) -> Vec<Resolution> {
         let cells: &[f64] = match tier {
-            Tier::Quick => &[8.0],
+            Tier::Quick => &[8.0, 10.0],
             Tier::Full => &[8.0, 10.0, 16.0],
         };
         cells
@@ -206,7 +236,7 @@ impl Benchmark for WakeDrag {
         if tier == Tier::Quick {
             out.notes.push(
                 "Quick tier: one spacing (L/d = 2) at the coarsest allowed mesh (8 cells per \
-                 diameter), a 5 d x 5 d cross-section (blockage 3.1 %, shared by the isolated run; \
+                 diameter, gated) and at 10 (reported), a 5 d x 5 d cross-section (blockage 3.1 %, shared by the isolated run; \
                  the ratio is 0.558 at 3 d and 0.521 at 4 d: wall confinement of the wake), \
                  3 d up- and downstream, 1.5 flow-through times; the seed's 5 mm section and \
                  L/d = 1.5-10 at three meshes are the full tier."
