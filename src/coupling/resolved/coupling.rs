@@ -53,10 +53,10 @@ pub enum ForcingScheme {
     /// Its steady state depends on dt through the cut faces (they relax by alpha per step).
     VolumeFraction,
     /// Inside faces rigid, the covered faces of the first outside layer linearly
-    /// interpolated (Fadlun et al. 2000). An option (the default until 2026-12-15). Measured (Stokes array, with the
-    /// mean-velocity lead) 1-13 % too much drag at 8-12 cells per diameter, varying by up to
-    /// 10 % with the sphere's sub-cell position; isolated sphere at 8 cells per diameter:
-    /// Re = 10 +2.08 %, Re = 54 +3.71 %.
+    /// interpolated (Fadlun et al. 2000). An option (the default until 2026-12-15).
+    /// Measured (Stokes array, with the mean-velocity lead) 1-13 % too much drag at 8-12
+    /// cells per diameter, varying by up to 10 % with the sphere's sub-cell position;
+    /// isolated sphere at 8 cells per diameter: Re = 10 +2.08 %, Re = 54 +3.71 %.
     Interpolated,
     /// Inside faces rigid, EVERY first-layer face (outside, with an inside neighbour along
     /// an axis, up to one cell out: Fadlun et al. 2000's forcing points) reconstructed from
