@@ -16,9 +16,12 @@
 //! [`geometry`]). The quadratic forcing (the default) gives 0.4940 at 8 cells/d. Periodic
 //! sides (the same flow, FFT pressure solve) made the runs 3x faster, so the quick tier
 //! reports 10 cells/d too (not gated); the full tier (12.5 d box, 8, 10, 16 cells/d) is the
-//! refinement study. Full-tier box, L/d = 2 only, quadratic forcing, 8 cells/d (measured
-//! outside the suite, 452 s + 568 s): isolated Cd 1.5962 (FEM 1.5105), lead 0.9195 and
-//! trailing 0.4682 of the isolated drag (FEM trailing 0.4796: -2.37 %).
+//! refinement study. Full-tier box, L/d = 2 only, quadratic forcing (measured outside the
+//! suite, one thread each): 8 cells/d isolated Cd 1.5962 (FEM 1.5105), lead 0.9195 and
+//! trailing 0.4682 of the isolated drag (FEM trailing 0.4796: -2.37 %; 452 s + 568 s);
+//! 10 cells/d Cd 1.5600, lead 0.9216, trailing 0.4745 (-1.05 %; 1251 s + 1573 s): in the
+//! seed's box the error falls with refinement. Quick box at 10 cells/d (default forcing):
+//! 0.5042 (+5.12 %).
 
 use super::ib_drag_verification::Lateral;
 use crate::correlations::DragLaw;
