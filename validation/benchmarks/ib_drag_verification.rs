@@ -443,12 +443,7 @@ impl Benchmark for IbDragVerification {
             Tier::Full => &[0.001, 0.01, 0.027, 0.064, 0.125, 0.216, 0.343],
         };
         let references = array_references();
-        // The default (quadratic) forcing, then the linear option (case suffix ` linear`).
-        let schemes = [
-            (ForcingScheme::QuadraticInterpolated, ""),
-            (ForcingScheme::Interpolated, " linear"),
-        ];
-        let cases = schemes
+        let cases = super::IB_FORCINGS
             .iter()
             .flat_map(|&scheme| fractions.iter().map(move |&c| (scheme, c)));
         for (k, ((forcing, suffix), c)) in cases.enumerate() {

@@ -15,6 +15,14 @@ pub mod wake_drag;
 pub mod wall_settling;
 
 use super::Benchmark;
+use crate::coupling::resolved::ForcingScheme;
+
+/// The IB forcings the resolved Stokes benchmarks report, with their case suffix: the
+/// default (quadratic, no suffix), then the linear option (` linear`).
+pub const IB_FORCINGS: [(ForcingScheme, &str); 2] = [
+    (ForcingScheme::QuadraticInterpolated, ""),
+    (ForcingScheme::Interpolated, " linear"),
+];
 
 /// Every benchmark in report order.
 pub fn all() -> Vec<Box<dyn Benchmark>> {

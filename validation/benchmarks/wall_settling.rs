@@ -371,12 +371,7 @@ impl Benchmark for WallSettling {
             Tier::Quick => &[0.4, 0.5],
             Tier::Full => &[0.3, 0.4, 0.5, 0.7, 0.9],
         };
-        // The default (quadratic) forcing, then the linear option (case suffix ` linear`).
-        let schemes = [
-            (ForcingScheme::QuadraticInterpolated, ""),
-            (ForcingScheme::Interpolated, " linear"),
-        ];
-        let cases = schemes
+        let cases = super::IB_FORCINGS
             .iter()
             .flat_map(|&scheme| ratios.iter().map(move |&r| (scheme, r)));
         for (k, ((forcing, suffix), r)) in cases.enumerate() {
