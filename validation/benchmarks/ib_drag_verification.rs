@@ -443,10 +443,7 @@ impl Benchmark for IbDragVerification {
             Tier::Full => &[0.001, 0.01, 0.027, 0.064, 0.125, 0.216, 0.343],
         };
         let references = array_references();
-        let cases = super::IB_FORCINGS
-            .iter()
-            .flat_map(|&scheme| fractions.iter().map(move |&c| (scheme, c)));
-        for (k, ((forcing, suffix), c)) in cases.enumerate() {
+        for (k, (forcing, suffix, c)) in super::ib_forcing_cases(fractions).enumerate() {
             let case = format!("array c={c}{suffix}");
             progress.update(&case, k as f64 / (2 * fractions.len()) as f64);
             let Some(&(_, k_ref, source)) = references.iter().find(|r| (r.0 - c).abs() < 1e-12)

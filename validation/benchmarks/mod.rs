@@ -24,6 +24,15 @@ pub const IB_FORCINGS: [(ForcingScheme, &str); 2] = [
     (ForcingScheme::Interpolated, " linear"),
 ];
 
+/// Every (forcing, case suffix, value) of [`IB_FORCINGS`] x `values`, forcing-major.
+pub fn ib_forcing_cases(
+    values: &[f64],
+) -> impl Iterator<Item = (ForcingScheme, &'static str, f64)> + '_ {
+    IB_FORCINGS
+        .iter()
+        .flat_map(move |&(forcing, suffix)| values.iter().map(move |&v| (forcing, suffix, v)))
+}
+
 /// Every benchmark in report order.
 pub fn all() -> Vec<Box<dyn Benchmark>> {
     vec![

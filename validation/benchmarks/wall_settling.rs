@@ -371,10 +371,7 @@ impl Benchmark for WallSettling {
             Tier::Quick => &[0.4, 0.5],
             Tier::Full => &[0.3, 0.4, 0.5, 0.7, 0.9],
         };
-        let cases = super::IB_FORCINGS
-            .iter()
-            .flat_map(|&scheme| ratios.iter().map(move |&r| (scheme, r)));
-        for (k, ((forcing, suffix), r)) in cases.enumerate() {
+        for (k, (forcing, suffix, r)) in super::ib_forcing_cases(ratios).enumerate() {
             let case = format!("stokes d/a={r}{suffix}");
             progress.update(&case, k as f64 / (2 * ratios.len()) as f64);
             let start = std::time::Instant::now();
