@@ -1,6 +1,7 @@
 //! Criterion benches of the unresolved-coupling kernels: void fraction and force
 //! distribution for 10k and 100k particles per scheme (0.5 mm spheres at 20 %
-//! solids, cells of 3.33 d, periodic), and one coupled step (when the cores allow).
+//! solids, cells of 3.33 d, periodic). The coupled step is benched in
+//! `validation/benches/coupled.rs` (it runs the sludge-line set-up).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use proppant::coupling::unresolved::{CouplingDomain, ParticleStencils, VoidFractionScheme};
@@ -64,43 +65,5 @@ fn kernels(c: &mut Criterion) {
     }
     group.finish();
 }
-
-/// One coupled step (fluid solve + void fraction + forces + DEM sub-steps) of the quick
-/// sludge-line suspension at C = 30 % (954 particles, 3 x 3 x 5 cells, 4 DEM steps per
-/// CFD step); prints the cost per particle and DEM step.
-fn coupled_step(c: &mut Criterion) {
-    use proppant::coupling::unresolved::CouplingModel;
-    use proppant::validation::benchmarks::sludge_line::{build, SludgeControls};
-    let controls = SludgeControls::quick();
-    let mut group = c.benchmark_group("unresolved-coupled");
-    group.sample_size(10);
-    for model in [CouplingModel::ModelA, CouplingModel::ModelB] {
-        let (mut sim, _) = build(0.3, model, controls).unwrap();
-        for _ in 0..20 {
-            sim.step().unwrap(); // past the start-up
-        }
-        let n = sim.dem.particles.len();
-        let steps = controls.dem_steps_per_cfd_step;
-        group.throughput(Throughput::Elements((n * steps) as u64));
-        group.bench_function(BenchmarkId::new("step", model.label()), |b| {
-            b.iter(|| sim.step().unwrap())
-        });
-        let t = std::time::Instant::now();
-        let reps = 50;
-        for _ in 0..reps {
-            sim.step().unwrap();
-        }
-        let per = t.elapsed().as_secs_f64() / reps as f64;
-        eprintln!(
-            "coupled step {}: {:.3} ms for {n} particles x {steps} DEM steps = {:.0} ns per particle-step (stages so far: {:?})",
-            model.label(),
-            1e3 * per,
-            1e9 * per / (n * steps) as f64,
-            sim.coupling.times
-        );
-    }
-    group.finish();
-}
-
-criterion_group!(benches, kernels, coupled_step);
+criterion_group!(benches, kernels);
 criterion_main!(benches);

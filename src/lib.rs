@@ -13,8 +13,4 @@ pub mod io;
 pub mod scene;
 pub mod surface;
 
-/// The verification-and-validation suite (lives in `validation/` at the crate root).
-#[path = "../validation/mod.rs"]
-pub mod validation;
-
 pub use error::{Error, Result};

@@ -1,10 +1,11 @@
 //! The `proppant` command line: `proppant run SCENE.toml` runs a scene,
 //! `proppant check SCENE.toml` validates it and prints derived quantities,
-//! `proppant vv` runs the V&V suite.
+//! `proppant vv` runs the V&V suite (the `proppant-vv` program of the `proppant-validation`
+//! crate in `validation/`, which this command hands over to).
 
 use clap::{Parser, Subcommand};
 use proppant::scene;
-use proppant::validation::{benchmarks, report, runner, Tier};
+use std::ffi::OsString;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -39,20 +40,13 @@ enum Command {
         /// The scene (TOML).
         scene: PathBuf,
     },
-    /// Run the verification-and-validation suite and write the report.
+    /// Run the verification-and-validation suite and write the report (`proppant vv --help`
+    /// for its options: --tier, --only, --out, --list).
+    #[command(disable_help_flag = true)]
     Vv {
-        /// Tier: quick (minutes, what CI runs) or full (the seed's resolutions).
-        #[arg(long, default_value = "quick")]
-        tier: String,
-        /// Run only these benchmarks (repeatable).
-        #[arg(long, num_args = 1..)]
-        only: Vec<String>,
-        /// Output directory (default reports/<tier>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// List the benchmarks and exit.
-        #[arg(long)]
-        list: bool,
+        /// The arguments of `proppant-vv`.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<OsString>,
     },
 }
 
@@ -65,12 +59,7 @@ fn main() -> ExitCode {
             restart,
         } => run(&scene, out, restart),
         Command::Check { scene } => check(&scene),
-        Command::Vv {
-            tier,
-            only,
-            out,
-            list,
-        } => vv(&tier, &only, out, list),
+        Command::Vv { args } => vv(&args),
     }
 }
 
@@ -160,55 +149,53 @@ fn check(path: &Path) -> ExitCode {
     }
 }
 
-fn vv(tier: &str, only: &[String], out: Option<PathBuf>, list: bool) -> ExitCode {
-    let tier: Tier = match tier.parse() {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
+/// Hand `proppant vv ARGS` over to `proppant-vv ARGS`: under `cargo run`, through cargo
+/// (which builds it in the same profile if needed); otherwise the `proppant-vv` installed
+/// beside this executable.
+fn vv(args: &[OsString]) -> ExitCode {
+    let status = match std::env::var_os("CARGO") {
+        Some(cargo) => {
+            let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml");
+            let mut command = std::process::Command::new(cargo);
+            command.arg("run").arg("--quiet");
+            if !cfg!(debug_assertions) {
+                command.arg("--release");
+            }
+            command
+                .arg("--manifest-path")
+                .arg(manifest)
+                .args(["-p", "proppant-validation", "--bin", "proppant-vv", "--"])
+                .args(args)
+                .status()
+        }
+        None => {
+            let sibling = std::env::current_exe()
+                .ok()
+                .and_then(|exe| exe.parent().map(|dir| dir.join("proppant-vv")))
+                .filter(|path| path.exists());
+            match sibling {
+                Some(path) => std::process::Command::new(path).args(args).status(),
+                None => {
+                    eprintln!(
+                        "error: `proppant vv` runs the V&V suite of the proppant-validation crate, \
+                         which is not installed beside this program: run it from the repository \
+                         with `cargo run --release -- vv`, or install it with \
+                         `cargo install --path validation`"
+                    );
+                    return ExitCode::from(2);
+                }
+            }
         }
     };
-    let all = benchmarks::all();
-    if list {
-        for b in &all {
-            println!("{:<22} seed {}", b.name(), b.seed_section());
+    match status {
+        Ok(status) => match status.code() {
+            Some(0) => ExitCode::SUCCESS,
+            Some(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
+            None => ExitCode::from(1),
+        },
+        Err(e) => {
+            eprintln!("error: could not start proppant-vv: {e}");
+            ExitCode::from(1)
         }
-        return ExitCode::SUCCESS;
-    }
-    for name in only {
-        if !all.iter().any(|b| b.name() == name) {
-            let names: Vec<&str> = all.iter().map(|b| b.name()).collect();
-            eprintln!(
-                "error: unknown benchmark '{name}': allowed {}",
-                names.join(", ")
-            );
-            return ExitCode::from(2);
-        }
-    }
-    let out = out.unwrap_or_else(|| PathBuf::from("reports").join(tier.as_str()));
-    let mut all_passed = true;
-    for bench in all
-        .iter()
-        .filter(|b| only.is_empty() || only.iter().any(|n| n == b.name()))
-    {
-        let result = runner::run_benchmark(bench.as_ref(), tier);
-        let failed = report::failed_rows(&result).len();
-        eprintln!(
-            "[{}] {} rows, {} failed",
-            result.name,
-            result.rows.len(),
-            failed
-        );
-        all_passed &= result.passed();
-        if let Err(e) = report::record_and_rebuild(&result, &out) {
-            eprintln!("error: writing the report: {e}");
-            return ExitCode::from(1);
-        }
-    }
-    println!("report written to {}", out.join("REPORT.md").display());
-    if all_passed {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
     }
 }

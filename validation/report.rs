@@ -6,7 +6,7 @@
 use super::figure::{render_svg, Figure, Series, SeriesStyle};
 use super::runner::sanitize;
 use super::{benchmarks, BenchmarkResult, Row};
-use crate::{Error, Result};
+use proppant::{Error, Result};
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -32,7 +32,7 @@ fi
 export WM_PROJECT_DIR="${WM_PROJECT_DIR:-/usr/share/openfoam}"
 [ -n "${ROWS_FILE:-}" ] || command -v /usr/bin/time >/dev/null 2>&1 || { apt-get update && apt-get install -y time; }
 
-[ -n "${ROWS_FILE:-}" ] || (cd "$ROOT" && cargo build --release --example fluid_channel >&2)
+[ -n "${ROWS_FILE:-}" ] || (cd "$ROOT" && cargo build --release -p proppant-validation --example fluid_channel >&2)
 PROPPANT="$ROOT/target/release/examples/fluid_channel"
 
 # centre line of an OpenFOAM U field (internalField, cells x fastest, then y, then z)

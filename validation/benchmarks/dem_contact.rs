@@ -2,15 +2,15 @@
 //! requested restitution coefficient, the analytic Hertz contact time (seed eq 3.5) and
 //! LIGGGHTS 3.8 runs of the same impacts (reference-data/dem_single_impact_liggghts.csv).
 
-use crate::dem::{
-    ContactModel, DampingVelocity, DemParameters, DemSystem, Domain, Interaction, Material,
-    MaterialTable, ParticleInit, PlaneWall, TimeStep, Wall, WallShape,
-};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::Result;
+use proppant::dem::{
+    ContactModel, DampingVelocity, DemParameters, DemSystem, Domain, Interaction, Material,
+    MaterialTable, ParticleInit, PlaneWall, TimeStep, Wall, WallShape,
+};
+use proppant::Result;
 
 /// Sphere of the issue: d = 0.5 mm, rho = 2600 kg/m^3, E = 5e6 Pa, nu = 0.3.
 pub const RADIUS: f64 = 2.5e-4;
@@ -54,7 +54,7 @@ pub fn analytic_hertz_duration(partner: Partner, impact_speed: f64) -> f64 {
         Partner::Wall => (m, RADIUS),
         Partner::Particle => (m / 2.0, RADIUS / 2.0),
     };
-    crate::dem::hertz_time(m_eff, r_eff, y, impact_speed)
+    proppant::dem::hertz_time(m_eff, r_eff, y, impact_speed)
 }
 
 /// One impact: normal speed `normal_speed` (relative), tangential speed `tangential_speed`
@@ -146,7 +146,7 @@ pub fn single_impact(
         }
         previous_gap = g;
         if sys.time > limit_time {
-            return Err(crate::Error::Numerical {
+            return Err(proppant::Error::Numerical {
                 context: "single_impact".into(),
                 detail: format!("no separation within {limit_time:e} s"),
             });
@@ -234,7 +234,7 @@ pub struct LiggghtsImpact {
 pub fn liggghts_impacts() -> Result<Vec<LiggghtsImpact>> {
     let text = include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/reference-data/dem_single_impact_liggghts.csv"
+        "/../reference-data/dem_single_impact_liggghts.csv"
     ));
     let mut rows = Vec::new();
     for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
@@ -242,7 +242,7 @@ pub fn liggghts_impacts() -> Result<Vec<LiggghtsImpact>> {
         let num = |k: usize| -> Result<f64> {
             f.get(k)
                 .and_then(|v| v.trim().parse::<f64>().ok())
-                .ok_or_else(|| crate::Error::Io {
+                .ok_or_else(|| proppant::Error::Io {
                     path: "reference-data/dem_single_impact_liggghts.csv".into(),
                     detail: format!("bad field {k} in line {line}"),
                 })
@@ -385,7 +385,7 @@ impl Benchmark for DemContact {
             .find(|p| label(p.dt) == resolution.label)
             .copied()
         else {
-            return Err(crate::Error::invalid(
+            return Err(proppant::Error::invalid(
                 "dem-contact resolution",
                 &resolution.label,
                 "one of the labels of resolutions()",
@@ -403,7 +403,7 @@ impl Benchmark for DemContact {
         if plan.speed < 0.0 {
             // oblique impact against LIGGGHTS
             let Some(lig) = liggghts.iter().find(|r| r.case.contains("oblique")) else {
-                return Err(crate::Error::Io {
+                return Err(proppant::Error::Io {
                     path: "reference-data/dem_single_impact_liggghts.csv".into(),
                     detail: "no oblique row".into(),
                 });

@@ -5,14 +5,14 @@
 //!
 //! The case functions are public so the integration tests run the same code.
 
-use crate::fluid::{
-    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, PressureSolverKind,
-};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::{Error, Result};
+use proppant::fluid::{
+    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, PressureSolverKind,
+};
+use proppant::{Error, Result};
 use std::f64::consts::PI;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -20,7 +20,7 @@ use std::time::Instant;
 /// Ghia, Ghia & Shin (1982) Tables I-II (Re 100 and 1000), with its source header.
 pub const GHIA_CSV: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/reference-data/ghia1982_cavity_centrelines.csv"
+    "/../reference-data/ghia1982_cavity_centrelines.csv"
 ));
 
 /// What a case run returns besides its metrics.
@@ -34,7 +34,7 @@ pub struct CaseResult {
     pub steps: u64,
 }
 
-fn track(worst: &mut f64, rep: &crate::fluid::StepReport) {
+fn track(worst: &mut f64, rep: &proppant::fluid::StepReport) {
     *worst = worst.max(rep.projection.max_divergence_normalised);
 }
 

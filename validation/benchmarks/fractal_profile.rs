@@ -2,13 +2,13 @@
 //! fractal dimension of 1-D fBm profiles (Saupe 1988 Fourier filtering) by the
 //! Welch-PSD slope and by roughness-length (Malinverno 1990, seed eq 4.3).
 
-use crate::surface::{
-    profile_spectral_exponent, roughness_length_dimension, ProfileGenerator, PsdEstimator,
-    PsdOptions, RoughnessLengthOptions,
-};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
+};
+use proppant::surface::{
+    profile_spectral_exponent, roughness_length_dimension, ProfileGenerator, PsdEstimator,
+    PsdOptions, RoughnessLengthOptions,
 };
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -88,7 +88,7 @@ pub fn measure(
     points: usize,
     realisations: usize,
     progress: &dyn Progress,
-) -> crate::Result<Vec<(f64, CaseStats, CaseStats)>> {
+) -> proppant::Result<Vec<(f64, CaseStats, CaseStats)>> {
     let mut generator = ProfileGenerator::new(points)?;
     let mut psd = PsdEstimator::new(points, psd_options())?;
     let rl = rl_options();
@@ -201,9 +201,9 @@ impl Benchmark for FractalProfile {
         tier: Tier,
         resolution: &Resolution,
         progress: &dyn Progress,
-    ) -> crate::Result<RunOutput> {
+    ) -> proppant::Result<RunOutput> {
         let points: usize = resolution.label.parse().map_err(|_| {
-            crate::Error::invalid(
+            proppant::Error::invalid(
                 "fractal-profile resolution",
                 &resolution.label,
                 "an integer",

@@ -3,13 +3,13 @@
 //! the 1-D Welch-PSD and roughness-length estimators of `fractal-profile`.
 
 use super::fractal_profile::{psd_options, rl_options};
-use crate::surface::{
-    brown_surface, roughness_length_dimension, HeightField, PsdEstimator, SurfaceSpec,
-};
-use crate::validation::figure::Heatmap;
-use crate::validation::{
+use crate::figure::Heatmap;
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
+};
+use proppant::surface::{
+    brown_surface, roughness_length_dimension, HeightField, PsdEstimator, SurfaceSpec,
 };
 use std::time::Instant;
 
@@ -54,7 +54,11 @@ fn surface_seed(n: usize, case: usize, s: usize) -> u64 {
 }
 
 /// Measure every row and column of `seeds` surfaces of `n x n` per dimension.
-pub fn measure(n: usize, seeds: usize, progress: &dyn Progress) -> crate::Result<Vec<SurfaceCase>> {
+pub fn measure(
+    n: usize,
+    seeds: usize,
+    progress: &dyn Progress,
+) -> proppant::Result<Vec<SurfaceCase>> {
     let mut psd = PsdEstimator::new(n, psd_options())?;
     let rl = rl_options();
     let mut column = vec![0.0; n];
@@ -210,14 +214,14 @@ impl Benchmark for FractalSurface {
         tier: Tier,
         resolution: &Resolution,
         progress: &dyn Progress,
-    ) -> crate::Result<RunOutput> {
+    ) -> proppant::Result<RunOutput> {
         let n: usize = resolution
             .label
             .split('x')
             .next()
             .and_then(|s| s.parse().ok())
             .ok_or_else(|| {
-                crate::Error::invalid("fractal-surface resolution", &resolution.label, "NxN")
+                proppant::Error::invalid("fractal-surface resolution", &resolution.label, "NxN")
             })?;
         let n_seeds = seeds(tier);
         let cases = measure(n, n_seeds, progress)?;

@@ -42,10 +42,10 @@
 //! 2026-12-15 (35 min). The table above is the linear forcing's; at 8 cells/d in a periodic
 //! 8 d x 8 d x 12 d box the two give -4.04 % (linear) and -4.20 % (quadratic).
 
-use crate::correlations::{terminal_velocity, DragLaw, SettlingSphere};
-use crate::coupling::resolved::{step_free_spheres, FreeSphere, FreeSphereBuffers, IbCoupling};
-use crate::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
-use crate::Result;
+use proppant::correlations::{terminal_velocity, DragLaw, SettlingSphere};
+use proppant::coupling::resolved::{step_free_spheres, FreeSphere, FreeSphereBuffers, IbCoupling};
+use proppant::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
+use proppant::Result;
 
 /// Sphere diameter [m].
 pub const DIAMETER: f64 = 5.0e-4;

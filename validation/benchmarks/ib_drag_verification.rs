@@ -6,7 +6,7 @@
 //!   Acrivos (1982) (`reference-data/zick_homsy_1982_simple_cubic_K.csv`); the flow is
 //!   driven by a uniform pressure gradient that holds the bulk velocity (mean-velocity
 //!   forcing, with the coupling's lead so that the field at the end of each coupled step
-//!   carries the target flux, see [`crate::coupling::resolved`]), and marched to a steady
+//!   carries the target flux, see [`proppant::coupling::resolved`]), and marched to a steady
 //!   state; rows for the default quadratic forcing (`array c=<c>`) and for the linear option
 //!   (`array c=<c> linear`), both gated at 3 % at 10 cells per diameter;
 //! - an isolated fixed sphere in a uniform stream at Re_p = 1, 10, 54, 100 (full tier)
@@ -23,7 +23,7 @@
 //!   1.1261 (+3.48 %, 950); 12 cells per diameter: Re = 54: 1.5523 (+2.77 %, 1100). The
 //!   drag is high, as in the Stokes array at 8-10 cells per diameter (the sharp forcing's
 //!   effective size and its dependence on where the surface cuts the faces, see
-//!   [`crate::coupling::resolved`]); it falls from 8 to 10 cells per diameter but not
+//!   [`proppant::coupling::resolved`]); it falls from 8 to 10 cells per diameter but not
 //!   monotonically (Re = 54: +3.71, +2.07, +2.77 % at 8, 10, 12). Set-up checks at Re = 54, 8 cells per diameter: a 7 d
 //!   cross-section (blockage 1.6 %) gives Cd 0.18 % lower than the 10 d one, so the box
 //!   is not the error; the step (2.34e-5 s instead of 2.78e-5 s) changes Cd by 0.13 %;
@@ -37,27 +37,27 @@
 //! diameter; other resolutions are reported for convergence.
 
 use super::free_settling::{run_free_array, run_free_settling, FreeSettlingSetup, FULL_SIZE};
-use crate::coupling::resolved::{
-    run_to_steady, ForcingScheme, IbCoupling, ParticleCoverage, ParticleView, SteadyOptions,
-    MIN_CELLS_PER_DIAMETER,
-};
-use crate::fluid::{
-    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, ViscousScheme,
-};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::{Error, Result};
+use proppant::coupling::resolved::{
+    run_to_steady, ForcingScheme, IbCoupling, ParticleCoverage, ParticleView, SteadyOptions,
+    MIN_CELLS_PER_DIAMETER,
+};
+use proppant::fluid::{
+    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, ViscousScheme,
+};
+use proppant::{Error, Result};
 use std::f64::consts::PI;
 
 const ARRAY_CSV: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/reference-data/zick_homsy_1982_simple_cubic_K.csv"
+    "/../reference-data/zick_homsy_1982_simple_cubic_K.csv"
 ));
 const ISOLATED_CSV: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/reference-data/isolated_sphere_cd_computed.csv"
+    "/../reference-data/isolated_sphere_cd_computed.csv"
 ));
 
 /// Gate (per cent) at 10 cells per diameter, issue 7.
@@ -339,8 +339,8 @@ pub fn run_isolated_with(
     // smaller; each step is capped at 0.95 of the solver's bound at the current velocity
     // (measured: at Re = 100 the fixed 0.225 h / U broke the CFL bound within 50 steps).
     let nu = viscosity / density;
-    let dt =
-        (0.225 * h / speed).min(0.95 * crate::fluid::solver::EXPLICIT_VISCOUS_LIMIT * h * h / nu);
+    let dt = (0.225 * h / speed)
+        .min(0.95 * proppant::fluid::solver::EXPLICIT_VISCOUS_LIMIT * h * h / nu);
     let duration = setup.flow_throughs * e[0] / speed;
     let dynamic = 0.5 * density * speed * speed * PI / 4.0 * diameter * diameter;
     let window = setup.window.max(1);

@@ -15,7 +15,7 @@ pub mod wake_drag;
 pub mod wall_settling;
 
 use super::Benchmark;
-use crate::coupling::resolved::ForcingScheme;
+use proppant::coupling::resolved::ForcingScheme;
 
 /// The IB forcings the resolved Stokes benchmarks report, with their case suffix: the
 /// default (quadratic, no suffix), then the linear option (` linear`).

@@ -5,17 +5,17 @@
 //! (eq 2.1, exponent for the single-particle Re_p).
 
 use super::unresolved_scene as scene;
-use crate::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, DragLaw, VelocitySampling,
-    VoidFractionScheme,
-};
-use crate::dem::{Boundary, Domain, ParticleInit};
-use crate::fluid::{Boundaries, FluidSolver};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::Result;
+use proppant::coupling::unresolved::{
+    CoupledSimulation, CouplingModel, CouplingSettings, DragLaw, VelocitySampling,
+    VoidFractionScheme,
+};
+use proppant::dem::{Boundary, Domain, ParticleInit};
+use proppant::fluid::{Boundaries, FluidSolver};
+use proppant::Result;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -335,15 +335,17 @@ const MIN_WINDOW_SAMPLES: usize = 20;
 
 /// Single-particle terminal velocity and Reynolds number, eqs 1.1-1.3.
 fn single_particle() -> Result<(f64, f64)> {
-    let sphere = crate::correlations::SettlingSphere {
+    let sphere = proppant::correlations::SettlingSphere {
         particle_diameter: scene::PARTICLE_DIAMETER,
         particle_density: PARTICLE_DENSITY,
         fluid_density: scene::FLUID_DENSITY,
         fluid_viscosity: scene::FLUID_VISCOSITY,
         gravity: scene::GRAVITY,
     };
-    let v_t =
-        crate::correlations::terminal_velocity(&sphere, crate::correlations::DragLaw::DallaValle)?;
+    let v_t = proppant::correlations::terminal_velocity(
+        &sphere,
+        proppant::correlations::DragLaw::DallaValle,
+    )?;
     let re = scene::FLUID_DENSITY * v_t * scene::PARTICLE_DIAMETER / scene::FLUID_VISCOSITY;
     Ok((v_t, re))
 }
@@ -351,7 +353,7 @@ fn single_particle() -> Result<(f64, f64)> {
 /// Richardson-Zaki hindered settling rate at concentration `c`, eq 2.1.
 pub fn richardson_zaki_rate(c: f64) -> Result<f64> {
     let (v_t, re) = single_particle()?;
-    let n = crate::correlations::richardson_zaki_exponent(re)?;
+    let n = proppant::correlations::richardson_zaki_exponent(re)?;
     Ok(v_t * (1.0 - c).powf(n))
 }
 
@@ -379,11 +381,11 @@ impl Benchmark for SludgeLine {
         vec![
             Reference::new(
                 "Richardson & Zaki (1954) eq 2.1, n = 4.45 Re^-0.1 (1 < Re < 200), v_t from eqs 1.1-1.3",
-                "computed by crate::correlations (richardson_zaki_exponent, terminal_velocity)",
+                "computed by proppant::correlations (richardson_zaki_exponent, terminal_velocity)",
             ),
             Reference::new(
                 "Garside & Al-Dibouni (1977) exponent (context, not gated)",
-                "crate::correlations::garside_al_dibouni_exponent_1977",
+                "proppant::correlations::garside_al_dibouni_exponent_1977",
             ),
             Reference::new(
                 "Richardson & Zaki (1954) measured sedimentation exponents (context)",
@@ -498,14 +500,14 @@ impl Benchmark for SludgeLine {
                 .map(|c| (c, (1.0 - c).powf(n)))
                 .collect()
         };
-        if let Ok(n) = crate::correlations::richardson_zaki_exponent(re) {
+        if let Ok(n) = proppant::correlations::richardson_zaki_exponent(re) {
             fig = fig.with_series(Series::new(
                 format!("Richardson-Zaki eq 2.1 (n = {n:.2})"),
                 curve(n),
                 SeriesStyle::Line,
             ));
         }
-        if let Ok(n) = crate::correlations::garside_al_dibouni_exponent_1977(re) {
+        if let Ok(n) = proppant::correlations::garside_al_dibouni_exponent_1977(re) {
             fig = fig.with_series(Series::new(
                 format!("Garside & Al-Dibouni 1977 (n = {n:.2})"),
                 curve(n),
@@ -515,7 +517,7 @@ impl Benchmark for SludgeLine {
         // printed R&Z exponents of the runs closest in Re (Tables I-II)
         let table = include_str!(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/reference-data/rz1954_tableI_II_sedimentation_measured_n.csv"
+            "/../reference-data/rz1954_tableI_II_sedimentation_measured_n.csv"
         ));
         let mut measured: Vec<(f64, f64)> = table
             .lines()

@@ -4,14 +4,14 @@
 //! three void-fraction schemes, against the terminal velocity of eqs 1.1-1.3.
 
 use super::unresolved_scene as scene;
-use crate::coupling::unresolved::{
-    CouplingModel, CouplingSettings, DragLaw, VelocitySampling, VoidFractionScheme,
-};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::Result;
+use proppant::coupling::unresolved::{
+    CouplingModel, CouplingSettings, DragLaw, VelocitySampling, VoidFractionScheme,
+};
+use proppant::Result;
 
 /// Particle density of section 4.2.2.1 [kg/m^3].
 pub const PARTICLE_DENSITY: f64 = 2400.0;
@@ -123,14 +123,14 @@ pub fn settle(
 
 /// Reference terminal velocity, eqs 1.1-1.3 (Dalla Valle C_D).
 pub fn reference_terminal_velocity() -> Result<f64> {
-    let sphere = crate::correlations::SettlingSphere {
+    let sphere = proppant::correlations::SettlingSphere {
         particle_diameter: scene::PARTICLE_DIAMETER,
         particle_density: PARTICLE_DENSITY,
         fluid_density: scene::FLUID_DENSITY,
         fluid_viscosity: scene::FLUID_VISCOSITY,
         gravity: scene::GRAVITY,
     };
-    crate::correlations::terminal_velocity(&sphere, crate::correlations::DragLaw::DallaValle)
+    proppant::correlations::terminal_velocity(&sphere, proppant::correlations::DragLaw::DallaValle)
 }
 
 /// One case of the matrix: coupling model, drag law, void-fraction scheme.
@@ -278,7 +278,7 @@ impl Benchmark for TerminalVelocity {
     fn references(&self) -> Vec<Reference> {
         vec![Reference::new(
             "terminal velocity, seed eqs 1.1-1.3 with Dalla Valle's C_D (eq 1.3)",
-            "computed by crate::correlations::terminal_velocity (cf. \
+            "computed by proppant::correlations::terminal_velocity (cf. \
              reference-data/terminal_velocity_single_sphere_computed.csv)",
         )]
     }
@@ -318,7 +318,7 @@ impl Benchmark for TerminalVelocity {
             "time [s]",
             "settling speed [m/s]",
         );
-        let mut stages = crate::coupling::unresolved::StageTimes::default();
+        let mut stages = proppant::coupling::unresolved::StageTimes::default();
         for case in cases(tier, x_over_d) {
             let label = case.label();
             let started = std::time::Instant::now();

@@ -5,14 +5,14 @@
 //! and the restitution coefficient from the peak rebound height (eq 4.1).
 
 use super::unresolved_scene as scene;
-use crate::coupling::unresolved::{
-    CouplingModel, CouplingSettings, DragLaw, VelocitySampling, VoidFractionScheme,
-};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::Result;
+use proppant::coupling::unresolved::{
+    CouplingModel, CouplingSettings, DragLaw, VelocitySampling, VoidFractionScheme,
+};
+use proppant::Result;
 
 /// Release gap between the particle and the wall [m] (h_starting of eq 4.1).
 pub const RELEASE_GAP: f64 = 4.5e-3;
@@ -106,11 +106,11 @@ pub fn drop(
         }
         progress.update(case, sim.time() / end_time);
     }
-    let impact_speed = impact_speed.ok_or_else(|| crate::Error::Numerical {
+    let impact_speed = impact_speed.ok_or_else(|| proppant::Error::Numerical {
         context: "unresolved-rebound".into(),
         detail: format!("the particle did not reach the wall within {end_time} s"),
     })?;
-    let stokes_number = crate::correlations::collision_stokes_number(
+    let stokes_number = proppant::correlations::collision_stokes_number(
         mass,
         impact_speed,
         scene::FLUID_VISCOSITY,

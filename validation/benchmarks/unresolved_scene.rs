@@ -1,13 +1,13 @@
 //! Shared set-up of the unresolved CFD-DEM benchmarks (seed sections 4.2.1-4.2.2.3):
 //! the Table 4.1 materials and a builder of the coupled box.
 
-use crate::coupling::unresolved::{CoupledSimulation, CouplingSettings};
-use crate::dem::{
+use proppant::coupling::unresolved::{CoupledSimulation, CouplingSettings};
+use proppant::dem::{
     Boundary, DemParameters, DemSystem, Domain, Interaction, Material, MaterialTable, ParticleInit,
     PlaneWall, TimeStep, Wall, WallShape,
 };
-use crate::fluid::{Boundaries, FaceBc, FluidSolver, Grid};
-use crate::Result;
+use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid};
+use proppant::Result;
 
 /// Table 4.1: particle diameter [m].
 pub const PARTICLE_DIAMETER: f64 = 500e-6;

@@ -24,19 +24,19 @@
 //! 0.5042 (+5.12 %).
 
 use super::ib_drag_verification::Lateral;
-use crate::correlations::DragLaw;
-use crate::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
-use crate::fluid::{Boundaries, FaceBc, FluidSolver, Grid, InletProfile, ViscousScheme};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::Result;
+use proppant::correlations::DragLaw;
+use proppant::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
+use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, InletProfile, ViscousScheme};
+use proppant::Result;
 use std::f64::consts::PI;
 
 const CSV: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/reference-data/tandem_spheres_drag_ratio_Re54_computed.csv"
+    "/../reference-data/tandem_spheres_drag_ratio_Re54_computed.csv"
 ));
 const DIAMETER: f64 = 4.0e-4;
 const REYNOLDS: f64 = 54.0;

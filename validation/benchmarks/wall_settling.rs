@@ -33,7 +33,7 @@
 //!   (0.6074 at a quarter cell), 0.6166 / 0.6117 at 9.6 with the linear interpolated
 //!   forcing on the covered faces (0-3.5 % too much drag, not monotone in the resolution).
 //!   With the quadratic first-layer forcing (the default since 2026-12-15,
-//!   [`crate::coupling::resolved`]), over the positions 0, (1/4, 0), (1/2, 1/2) cells:
+//!   [`proppant::coupling::resolved`]), over the positions 0, (1/4, 0), (1/2, 1/2) cells:
 //!   -2.40 / -2.13 / -2.01 % against Faxen at 8, -1.49 / -1.69 / -1.91 % at 8.8 and
 //!   -1.80 / -1.76 / -1.67 % at 9.6 cells per diameter (`tests/resolved_ib_study.rs`):
 //!   1.7-2.2 % too much drag, within 0.4 % of each other.
@@ -51,19 +51,19 @@
 //!   with v_t the Clift-Grace-Weber terminal velocity, reported against Novotny's f_w (seed
 //!   eqs 2.5-2.6) for context (Tachibana & Kitasho 1976 not available).
 
-use crate::correlations::{
-    faxen_midplane_factor, novotny_wall_factor, terminal_velocity, DragLaw, SettlingSphere,
-};
-use crate::coupling::resolved::{
-    run_to_steady, step_free_spheres, ForcingScheme, FreeSphere, FreeSphereBuffers, IbCoupling,
-    ParticleView, SteadyOptions,
-};
-use crate::fluid::{Boundaries, FaceBc, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
-use crate::validation::{
+use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use crate::Result;
+use proppant::correlations::{
+    faxen_midplane_factor, novotny_wall_factor, terminal_velocity, DragLaw, SettlingSphere,
+};
+use proppant::coupling::resolved::{
+    run_to_steady, step_free_spheres, ForcingScheme, FreeSphere, FreeSphereBuffers, IbCoupling,
+    ParticleView, SteadyOptions,
+};
+use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
+use proppant::Result;
 use std::f64::consts::PI;
 
 const DIAMETER: f64 = 5.0e-4;
@@ -345,7 +345,7 @@ impl Benchmark for WallSettling {
             ),
             Reference::new(
                 "Novotny (1977) wall factor f_w, seed eqs 2.5-2.6 (context only)",
-                "crate::correlations::novotny_wall_factor; Tachibana & Kitasho (1976) not available",
+                "proppant::correlations::novotny_wall_factor; Tachibana & Kitasho (1976) not available",
             ),
         ]
     }

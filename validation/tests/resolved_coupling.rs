@@ -2,7 +2,7 @@
 
 use proppant::coupling::resolved::{IbCoupling, ParticleView};
 use proppant::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
-use proppant::validation::benchmarks::ib_drag_verification::run_array;
+use proppant_validation::benchmarks::ib_drag_verification::run_array;
 
 fn periodic_fluid(n: usize, h: f64) -> FluidSolver {
     let grid = Grid::new(n, n, n, h, [0.0; 3]).unwrap();
@@ -140,7 +140,7 @@ fn isolated_sphere_periodic_sides_match_slip_walls() {
     // A sphere on the axis of a square box: the mid-planes between periodic images are
     // mirror planes, so periodic sides give the slip-walled flow (the full tier uses
     // periodic sides for the FFT pressure solve).
-    use proppant::validation::benchmarks::ib_drag_verification::{
+    use proppant_validation::benchmarks::ib_drag_verification::{
         run_isolated_with, IsolatedSetup, Lateral, ISOLATED_FULL,
     };
     let small = IsolatedSetup {
@@ -179,9 +179,9 @@ fn isolated_sphere_periodic_sides_match_slip_walls() {
 /// the FFT pressure solve) give the slip-walled flow.
 #[test]
 fn tandem_periodic_sides_match_slip_walls() {
-    use proppant::validation::benchmarks::ib_drag_verification::Lateral;
-    use proppant::validation::benchmarks::wake_drag::drags_with;
-    use proppant::validation::Tier;
+    use proppant_validation::benchmarks::ib_drag_verification::Lateral;
+    use proppant_validation::benchmarks::wake_drag::drags_with;
+    use proppant_validation::Tier;
     let run = |lateral| drags_with(Tier::Quick, 8.0, Some(2.0), 1.0, lateral, 30).unwrap();
     let (periodic, slip) = (run(Lateral::Periodic), run(Lateral::Slip));
     assert_eq!(periodic.len(), 2);

@@ -2,8 +2,7 @@
 //! test stores its result and rebuilds `reports/quick/` from all stored results
 //! (in registry order), so the report comes out whole however tests interleave.
 
-use proppant::validation::{benchmarks, report, runner, Tier};
-use std::path::Path;
+use proppant_validation::{benchmarks, report, runner, Tier};
 
 /// Rows known not to meet their bar yet, as (benchmark, case, resolution, metric).
 /// They stay `passed=false` in `summary.csv` and REPORT.md; the gate accepts them
@@ -48,7 +47,7 @@ const KNOWN_FAILURES: &[(&str, &str, &str, &str)] = &[
     ),
 ];
 
-fn is_known_failure(r: &proppant::validation::Row) -> bool {
+fn is_known_failure(r: &proppant_validation::Row) -> bool {
     KNOWN_FAILURES
         .iter()
         .any(|k| k.0 == r.benchmark && k.1 == r.case && k.2 == r.resolution && k.3 == r.metric)
@@ -58,7 +57,7 @@ fn gate(name: &str) {
     let bench =
         benchmarks::by_name(name).unwrap_or_else(|| panic!("benchmark {name} is not registered"));
     let result = runner::run_benchmark(bench.as_ref(), Tier::Quick);
-    let out = Path::new(env!("CARGO_MANIFEST_DIR"))
+    let out = proppant_validation::repository_root()
         .join("reports")
         .join("quick");
     report::record_and_rebuild(&result, &out).expect("write the quick report");

@@ -1,17 +1,28 @@
 //! The V&V suite: one benchmark per chapter-4 case of the seed, a runner that
 //! times each resolution, and a report writer (`summary.csv`, `REPORT.md`, SVG).
 //!
-//! A benchmark implements [`Benchmark`]; it is listed once in
-//! [`benchmarks::all`]. Nothing in `src/` knows about benchmarks.
+//! This crate sits beside the library: it uses `proppant` as any user would, and the
+//! library knows nothing of benchmarks, reports or plots. A benchmark implements
+//! [`Benchmark`]; it is listed once in [`benchmarks::all`]. The `proppant-vv` binary
+//! (and `proppant vv`, which hands over to it) runs a tier and writes the report.
 
 pub mod benchmarks;
 pub mod figure;
 pub mod report;
 pub mod runner;
 
+use std::path::{Path, PathBuf};
+
 use serde::{Deserialize, Serialize};
 
 pub use figure::{Figure, Series, SeriesStyle};
+
+/// The repository's root (the library's folder), where `reference-data/` and `reports/` live.
+pub fn repository_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+}
 
 /// How much to run: `Quick` is what CI runs (minutes on 2 cores), `Full` the
 /// seed's own resolutions (may take hours).
@@ -31,12 +42,12 @@ impl Tier {
 }
 
 impl std::str::FromStr for Tier {
-    type Err = crate::Error;
-    fn from_str(s: &str) -> crate::Result<Self> {
+    type Err = proppant::Error;
+    fn from_str(s: &str) -> proppant::Result<Self> {
         match s {
             "quick" => Ok(Tier::Quick),
             "full" => Ok(Tier::Full),
-            other => Err(crate::Error::invalid("tier", other, "quick or full")),
+            other => Err(proppant::Error::invalid("tier", other, "quick or full")),
         }
     }
 }
@@ -261,7 +272,7 @@ pub trait Benchmark: Sync + Send {
         tier: Tier,
         resolution: &Resolution,
         progress: &dyn Progress,
-    ) -> crate::Result<RunOutput>;
+    ) -> proppant::Result<RunOutput>;
     /// Figures across all resolutions: the analogue of the seed's figure,
     /// computed against reference. Default: none.
     fn summary_figures(&self, _rows: &[Row]) -> Vec<Figure> {

@@ -10,8 +10,8 @@
 //! from a grid node.
 
 use proppant::coupling::resolved::ForcingScheme;
-use proppant::validation::benchmarks::ib_drag_verification::{array_references, run_array_at};
-use proppant::validation::benchmarks::wall_settling::{
+use proppant_validation::benchmarks::ib_drag_verification::{array_references, run_array_at};
+use proppant_validation::benchmarks::wall_settling::{
     stokes_ratio, StokesSetup, IMAGE_FREE_ASPECT, LATERAL_OVER_GAP, STEADY_TOLERANCE,
 };
 
@@ -118,7 +118,7 @@ fn ib_sub_cell_position_study() {
 #[test]
 #[ignore]
 fn isolated_sphere_study() {
-    use proppant::validation::benchmarks::ib_drag_verification::{
+    use proppant_validation::benchmarks::ib_drag_verification::{
         isolated_references, run_isolated_with, IsolatedSetup, ISOLATED_FULL,
     };
     let (reynolds, cells) = match std::env::var("PROPPANT_ISOLATED") {

@@ -6,11 +6,11 @@ use proppant::surface::{
     fbm_profile, psd_dimension, roughness_length_dimension, ProfileSpec, PsdOptions,
     RoughnessLengthOptions,
 };
-use proppant::validation::benchmarks::fractal_profile::{
+use proppant_validation::benchmarks::fractal_profile::{
     mean_and_peak_error_pct, measure, realisations, BAR_POINTS, PSD_MEAN_TOLERANCE_PCT,
     PSD_PEAK_TOLERANCE_PCT, RL_MEAN_TOLERANCE_PCT,
 };
-use proppant::validation::{NoProgress, Tier};
+use proppant_validation::{NoProgress, Tier};
 use proptest::prelude::*;
 
 #[test]

@@ -14,7 +14,7 @@
 //! W = 10 d it failed (-3.19 %): the lateral periodic images cost ~1.5 % at W = 10 d and
 //! still ~1 % at 12 d; the box study is in `validation/benchmarks/free_settling.rs`.
 
-use proppant::validation::benchmarks::free_settling::{
+use proppant_validation::benchmarks::free_settling::{
     run_free_settling, FreeSettlingSetup, FULL_SIZE,
 };
 
@@ -48,7 +48,7 @@ fn free_sphere_reaches_the_clift_grace_weber_terminal_velocity_at_10_cells_per_d
 /// position within a cell; this sphere sits a quarter cell off a grid node.)
 #[test]
 fn free_sphere_in_a_periodic_array_settles_at_the_zick_homsy_velocity() {
-    use proppant::validation::benchmarks::free_settling::run_free_array;
+    use proppant_validation::benchmarks::free_settling::run_free_array;
     let run = run_free_array(0.064, 10.0, [0.25, 0.25, 0.25], 20_000).unwrap();
     eprintln!("{run:?}");
     assert!(run.converged && run.reynolds < 0.01, "{run:?}");

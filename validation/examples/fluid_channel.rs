@@ -7,7 +7,7 @@
 //! (default 150 30 20 0.1: 7.5 x 1.5 x 1 mm). Prints one `key=value` line.
 
 use proppant::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing};
-use proppant::validation::benchmarks::fluid_verification::centre_quadratic;
+use proppant_validation::benchmarks::fluid_verification::centre_quadratic;
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -5,7 +5,7 @@
 //! linear one with `PROPPANT_WS_LINEAR` set).
 
 use proppant::coupling::resolved::ForcingScheme;
-use proppant::validation::benchmarks::wall_settling::{
+use proppant_validation::benchmarks::wall_settling::{
     dipole_image_sum, stokes_ratio, StokesSetup, IMAGE_FREE_ASPECT,
 };
 use std::f64::consts::PI;

@@ -3,7 +3,7 @@
 //! the time-step guard and fault detection.
 
 use proppant::dem::*;
-use proppant::validation::benchmarks::dem_contact::{
+use proppant_validation::benchmarks::dem_contact::{
     analytic_hertz_duration, liggghts_impacts, single_impact, Partner,
 };
 use rand::{Rng, SeedableRng};
