@@ -4,6 +4,7 @@
 //! particles and a fluid without a coupling) are refused by name.
 
 use super::coupled::ResolvedCoupling;
+use super::derived::characteristic_impact_speed;
 use super::placement::{place_group, Placed};
 use super::schema::{
     Coupling, FluidBoundary, InletProfile, ParticleBoundary, Scene, TimeStep, Wall,
@@ -144,63 +145,6 @@ fn material_id(scene: &Scene, name: &str) -> u16 {
         .iter()
         .position(|m| m.name == name)
         .expect("validated: every material name exists") as u16
-}
-
-/// A characteristic impact speed for the Hertz time-step limit before anything
-/// moves: the largest of the initial particle speeds, the wall speeds, the fluid's
-/// speed and a settling speed — the terminal settling velocity of the largest
-/// particle or 1.5 x the fluid's mean speed, doubled as the DEM guard's 2 max |v|,
-/// with a fluid (drag caps the speed); the free-fall speed sqrt(2 |g| H) over the
-/// domain extent H along gravity without one. The DEM guard raises it to 2 max |v|
-/// as particles speed up.
-pub fn characteristic_impact_speed(scene: &Scene) -> f64 {
-    let g = scene.gravity;
-    let g_norm = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-    let height = if g_norm > 0.0 {
-        (0..3)
-            .map(|a| (g[a] / g_norm).abs() * scene.domain.size[a])
-            .sum::<f64>()
-    } else {
-        0.0
-    };
-    let free_fall = (2.0 * g_norm * height).sqrt();
-    let mut speed = match &scene.fluid {
-        None => free_fall,
-        Some(fl) => {
-            let mut v: f64 = 0.0;
-            for p in &scene.particles {
-                let d = p.diameter.or(p.diameter_range.map(|r| r[1])).unwrap_or(0.0);
-                let rho = scene
-                    .materials
-                    .iter()
-                    .find(|m| m.name == p.material)
-                    .map_or(0.0, |m| m.density);
-                let sphere = crate::correlations::SettlingSphere {
-                    particle_diameter: d,
-                    particle_density: rho,
-                    fluid_density: fl.density,
-                    fluid_viscosity: fl.viscosity,
-                    gravity: g_norm,
-                };
-                if let Ok(t) = super::check::terminal(&sphere) {
-                    v = v.max(t.velocity);
-                }
-            }
-            // the DEM guard uses 2 max |v|: particles reach up to v_t, or 1.5 x the
-            // fluid's mean speed (the centreline of a plane Poiseuille flow)
-            2.0 * v.min(free_fall).max(1.5 * super::check::fluid_speed(scene))
-        }
-    };
-    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    for p in &scene.particles {
-        speed = speed.max(norm(p.velocity));
-    }
-    for w in &scene.walls {
-        if let Wall::Plane { velocity, .. } | Wall::Stl { velocity, .. } = w {
-            speed = speed.max(norm(*velocity));
-        }
-    }
-    speed
 }
 
 /// The DEM parameters a scene asks for.

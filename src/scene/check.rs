@@ -2,8 +2,9 @@
 //! count, cells, Re_||, Re_p, St, and the time steps with the limit that set each.
 
 use super::build::build_dem;
-use super::schema::{Coupling, FluidBoundary, Scene, TimeStep, Wall};
-use crate::correlations::{self, DragLaw, SettlingSphere};
+use super::derived::{aperture, fluid_speed, terminal};
+use super::schema::{Coupling, Scene, TimeStep};
+use crate::correlations::{self, SettlingSphere};
 use crate::Result;
 use std::fmt::Write as _;
 
@@ -63,70 +64,6 @@ pub struct CheckReport {
     pub cfd_step: Option<ChosenStep>,
     /// Estimated steps to the end time.
     pub steps_to_end: Option<f64>,
-}
-
-/// The mechanical aperture a scene implies: a rough fracture's aperture, or the gap
-/// between two parallel plane walls facing each other.
-fn aperture(scene: &Scene) -> Option<f64> {
-    for w in &scene.walls {
-        if let Wall::RoughFracture { aperture, .. } = w {
-            return Some(*aperture);
-        }
-    }
-    let planes: Vec<([f64; 3], [f64; 3])> = scene
-        .walls
-        .iter()
-        .filter_map(|w| match w {
-            Wall::Plane { point, normal, .. } => {
-                let n = (normal[0].powi(2) + normal[1].powi(2) + normal[2].powi(2)).sqrt();
-                Some((*point, normal.map(|c| c / n)))
-            }
-            _ => None,
-        })
-        .collect();
-    let mut gap: Option<f64> = None;
-    for (i, (p, n)) in planes.iter().enumerate() {
-        for (q, m) in &planes[i + 1..] {
-            let dot = n[0] * m[0] + n[1] * m[1] + n[2] * m[2];
-            if dot < -1.0 + 1e-9 {
-                let d = ((q[0] - p[0]) * n[0] + (q[1] - p[1]) * n[1] + (q[2] - p[2]) * n[2]).abs();
-                if d > 0.0 {
-                    gap = Some(gap.map_or(d, |g: f64| g.min(d)));
-                }
-            }
-        }
-    }
-    gap
-}
-
-/// The fluid's characteristic speed: the forced mean velocity or the largest inlet speed.
-pub fn fluid_speed(scene: &Scene) -> f64 {
-    let Some(fl) = &scene.fluid else { return 0.0 };
-    let mut u: f64 = fl
-        .mean_velocity
-        .map_or(0.0, |v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
-    let b = &fl.boundary;
-    for bc in [&b.x_min, &b.x_max, &b.y_min, &b.y_max, &b.z_min, &b.z_max] {
-        if let FluidBoundary::Inlet { mean_velocity, .. } = bc {
-            // a parabolic profile peaks at 1.5 x its mean between plates
-            u = u.max(1.5 * mean_velocity.abs());
-        }
-    }
-    u
-}
-
-/// Terminal settling (Dalla Valle drag, seed eqs 1.1-1.3), or why there is none.
-pub fn terminal(
-    sphere: &SettlingSphere,
-) -> std::result::Result<correlations::TerminalSettling, String> {
-    if sphere.gravity <= 0.0 {
-        return Err("no gravity, no settling".into());
-    }
-    if sphere.particle_density <= sphere.fluid_density {
-        return Err("particles not denser than the fluid".into());
-    }
-    correlations::terminal_settling(sphere, DragLaw::DallaValle)
-        .map_err(|e| format!("no terminal settling: {e}"))
 }
 
 fn not_applicable(why: &str) -> Derived {
