@@ -8,6 +8,7 @@
 
 pub mod benchmarks;
 pub mod figure;
+pub mod gate;
 pub mod report;
 pub mod runner;
 

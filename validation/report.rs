@@ -201,6 +201,64 @@ fn write_header(md: &mut String, results: &[BenchmarkResult]) {
         );
     }
     md.push('\n');
+    write_known_failures(md, results);
+}
+
+/// The known failures of the gate ([`crate::gate::KNOWN_FAILURES`]) with the error each was
+/// measured at, its ceiling and its value in this report.
+fn write_known_failures(md: &mut String, results: &[BenchmarkResult]) {
+    let tier = results.first().map_or(crate::Tier::Quick, |r| r.tier);
+    let known: Vec<_> = crate::gate::KNOWN_FAILURES
+        .iter()
+        .filter(|k| k.tier == tier)
+        .collect();
+    if known.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "Known failures: rows that do not meet their bar yet. Each is gated against a ceiling at most \
+         10 % above the error it was measured at; above it the gate fails.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| benchmark | case | resolution | metric | bar | measured when listed | ceiling | now | within ceiling | why |\n\
+         |---|---|---|---|---|---|---|---|---|---|"
+    );
+    for k in known {
+        let row = results
+            .iter()
+            .flat_map(|r| r.rows.iter())
+            .find(|r| k.matches(r));
+        let (bar, now, within) = match row {
+            Some(r) => (
+                format!("{}", r.tolerance_pct),
+                format!("{:.4}", r.error_pct),
+                if r.error_pct <= k.ceiling {
+                    "yes"
+                } else {
+                    "**no**"
+                }
+                .to_string(),
+            ),
+            None => ("-".into(), "not run".into(), "-".into()),
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            k.benchmark,
+            k.case,
+            k.resolution,
+            k.metric,
+            bar,
+            k.measured_error,
+            k.ceiling,
+            now,
+            within,
+            k.reason
+        );
+    }
+    md.push('\n');
 }
 
 /// Mean error of one metric at one resolution.

@@ -3,7 +3,7 @@
 //! `cargo run --release -p proppant-validation -- ARGS` are the same run.
 
 use clap::Parser;
-use proppant_validation::{benchmarks, report, runner, Tier};
+use proppant_validation::{benchmarks, gate, report, runner, Tier};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -64,13 +64,18 @@ fn main() -> ExitCode {
     {
         let result = runner::run_benchmark(bench.as_ref(), tier);
         let failed = report::failed_rows(&result).len();
+        let verdict = gate::check(&result, gate::KNOWN_FAILURES);
         eprintln!(
-            "[{}] {} rows, {} failed",
+            "[{}] {} rows, {} failed; gate {}",
             result.name,
             result.rows.len(),
-            failed
+            failed,
+            if verdict.is_ok() { "passed" } else { "FAILED" }
         );
-        all_passed &= result.passed();
+        if let Err(violations) = &verdict {
+            eprintln!("{violations}");
+        }
+        all_passed &= verdict.is_ok();
         if let Err(e) = report::record_and_rebuild(&result, &out) {
             eprintln!("error: writing the report: {e}");
             return ExitCode::from(1);

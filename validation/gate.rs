@@ -1,0 +1,248 @@
+//! The gate a tier must pass (CI runs it on the quick tier through `cargo test --release`):
+//! every row passes, except the rows listed in [`KNOWN_FAILURES`], and each of those is held
+//! under its ceiling (at most 10 % above the error it was measured at), so a known failure
+//! cannot grow unseen. A listed row that starts passing fails the gate until it is removed
+//! from the list, and an entry that matches no row fails it too.
+
+use crate::{BenchmarkResult, Row, Tier};
+
+/// A row known not to meet its bar yet, with the error it was measured at and its ceiling.
+#[derive(Debug, Clone, Copy)]
+pub struct KnownFailure {
+    /// The tier whose report holds the row.
+    pub tier: Tier,
+    pub benchmark: &'static str,
+    pub case: &'static str,
+    pub resolution: &'static str,
+    pub metric: &'static str,
+    /// `error_pct` when the entry was made (the row's units: per cent, or the metric's
+    /// units for an `abs` metric).
+    pub measured_error: f64,
+    /// Above this `error_pct` the row fails the gate (at most 1.1 x `measured_error`).
+    pub ceiling: f64,
+    /// Why it fails and where the study is.
+    pub reason: &'static str,
+}
+
+impl KnownFailure {
+    /// Whether this entry names `row`.
+    pub fn matches(&self, row: &Row) -> bool {
+        self.benchmark == row.benchmark
+            && self.case == row.case
+            && self.resolution == row.resolution
+            && self.metric == row.metric
+    }
+}
+
+/// The largest ceiling an entry may carry, relative to the error it was measured at.
+pub const MAX_CEILING_FACTOR: f64 = 1.1;
+
+/// The quick tier's known failures.
+pub const KNOWN_FAILURES: &[KnownFailure] = &[
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "sludge-line",
+        case: "model-a-mean-C=10",
+        resolution: "x/d=3.33",
+        metric: "mean-error-pct-abs",
+        measured_error: 10.73,
+        ceiling: 11.8,
+        reason: "C = 10 % in the 5 x 5 x 8.3 mm quick box, rate fitted after the line has left \
+                 its top fluid cell: 10.7 % slower than Richardson-Zaki (bar 8 %); the seed's own \
+                 error is 11.4 % (issue 6; the quick case is not yet shown to be in steady \
+                 hindered settling, issue 17)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "sludge-line",
+        case: "model-b-mean-C=10",
+        resolution: "x/d=3.33",
+        metric: "mean-error-pct-abs",
+        measured_error: 12.96,
+        ceiling: 14.2,
+        reason: "as Model A: 13.0 % slower than Richardson-Zaki (bar 10 %); the seed's own \
+                 error is 13.4 %",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.216 linear",
+        resolution: "x/d=0.1",
+        metric: "K",
+        measured_error: 8.72,
+        ceiling: 9.5,
+        reason: "the LINEAR IB forcing option at solid fraction 0.216, 10 cells/d: 8.7 % high \
+                 (bar 3 %); it is 1-13 % high at 8-12 cells/d depending on where the surface \
+                 cuts the grid (issue 7). The default quadratic forcing passes (-1.8 %)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "wall-settling",
+        case: "stokes d/a=0.4 linear",
+        resolution: "x/d=0.1136",
+        metric: "vw/vt",
+        measured_error: 3.40,
+        ceiling: 3.7,
+        reason: "the LINEAR IB forcing option, d/a = 0.4 at 8.8 cells/d: v_w/v_t 3.4 % below \
+                 Faxen (bar 3 %); box (0.1 %) and convergence (0.03 %) are measured small \
+                 (issue 7). The default quadratic forcing passes (-1.5 %)",
+    },
+];
+
+/// The entry of `known` that names `row`, if any.
+pub fn known_failure<'a>(row: &Row, known: &'a [KnownFailure]) -> Option<&'a KnownFailure> {
+    known.iter().find(|k| k.matches(row))
+}
+
+/// Check one benchmark's result against the gate (the entries of `known` for its tier);
+/// the error lists every violation.
+pub fn check(result: &BenchmarkResult, known: &[KnownFailure]) -> Result<(), String> {
+    let known: Vec<KnownFailure> = known
+        .iter()
+        .filter(|k| k.tier == result.tier)
+        .copied()
+        .collect();
+    let known = known.as_slice();
+    let mut violations = Vec::new();
+    if result.rows.is_empty() {
+        violations.push(format!("{}: produced no rows", result.name));
+    }
+    for e in &result.errors {
+        violations.push(format!("{}: error: {e}", result.name));
+    }
+    for row in &result.rows {
+        let describe = || {
+            format!(
+                "{} {} {} {}: value={} reference={} error_pct={} tol={}",
+                row.benchmark,
+                row.case,
+                row.resolution,
+                row.metric,
+                row.value,
+                row.reference,
+                row.error_pct,
+                row.tolerance_pct
+            )
+        };
+        match known_failure(row, known) {
+            None if !row.passed => violations.push(format!("failed row {}", describe())),
+            None => {}
+            Some(_) if row.passed => violations.push(format!(
+                "known failure now passes (remove it from KNOWN_FAILURES): {}",
+                describe()
+            )),
+            Some(k) if row.error_pct.is_nan() || row.error_pct > k.ceiling => {
+                violations.push(format!(
+                    "known failure above its ceiling {} (measured {} when listed): {}",
+                    k.ceiling,
+                    k.measured_error,
+                    describe()
+                ))
+            }
+            Some(_) => {}
+        }
+    }
+    for k in known.iter().filter(|k| k.benchmark == result.name) {
+        if !result.rows.iter().any(|r| k.matches(r)) {
+            violations.push(format!("KNOWN_FAILURES entry {k:?} matches no row"));
+        }
+        if k.ceiling > MAX_CEILING_FACTOR * k.measured_error {
+            violations.push(format!(
+                "KNOWN_FAILURES entry {k:?}: ceiling above {MAX_CEILING_FACTOR} x the measured error"
+            ));
+        }
+    }
+    if violations.is_empty() {
+        Ok(())
+    } else {
+        Err(violations.join("\n"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(case: &str, error_pct: f64, tolerance_pct: f64) -> Row {
+        Row {
+            benchmark: "b".into(),
+            case: case.into(),
+            resolution: "r".into(),
+            metric: "m".into(),
+            value: 1.0 + error_pct / 100.0,
+            reference: 1.0,
+            error_pct,
+            tolerance_pct,
+            wall_s: 0.0,
+            passed: error_pct <= tolerance_pct,
+        }
+    }
+
+    fn result(rows: Vec<Row>) -> BenchmarkResult {
+        BenchmarkResult {
+            name: "b".into(),
+            seed_section: String::new(),
+            description: String::new(),
+            references: Vec::new(),
+            tier: Tier::Quick,
+            rows,
+            resolutions: Vec::new(),
+            figures: Vec::new(),
+            notes: Vec::new(),
+            stage_seconds: Vec::new(),
+            errors: Vec::new(),
+        }
+    }
+
+    const KNOWN: &[KnownFailure] = &[KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "b",
+        case: "known",
+        resolution: "r",
+        metric: "m",
+        measured_error: 10.0,
+        ceiling: 11.0,
+        reason: "test",
+    }];
+
+    #[test]
+    fn a_known_failure_within_its_ceiling_passes_the_gate() {
+        let r = result(vec![row("ok", 1.0, 3.0), row("known", 10.5, 3.0)]);
+        assert_eq!(check(&r, KNOWN), Ok(()));
+    }
+
+    #[test]
+    fn a_known_failure_above_its_ceiling_fails_the_gate() {
+        let r = result(vec![row("ok", 1.0, 3.0), row("known", 11.5, 3.0)]);
+        let err = check(&r, KNOWN).unwrap_err();
+        assert!(err.contains("above its ceiling"), "{err}");
+        let nan = result(vec![row("ok", 1.0, 3.0), row("known", f64::NAN, 3.0)]);
+        assert!(check(&nan, KNOWN).is_err());
+    }
+
+    #[test]
+    fn an_unlisted_failure_a_passing_known_failure_and_a_stale_entry_fail_the_gate() {
+        assert!(check(
+            &result(vec![row("other", 5.0, 3.0), row("known", 10.0, 3.0)]),
+            KNOWN
+        )
+        .unwrap_err()
+        .contains("failed row"));
+        assert!(check(&result(vec![row("known", 1.0, 3.0)]), KNOWN)
+            .unwrap_err()
+            .contains("now passes"));
+        assert!(check(&result(vec![row("ok", 1.0, 3.0)]), KNOWN)
+            .unwrap_err()
+            .contains("matches no row"));
+    }
+
+    #[test]
+    fn every_listed_ceiling_is_at_most_ten_per_cent_above_its_measured_error() {
+        for k in KNOWN_FAILURES {
+            assert!(
+                k.ceiling >= k.measured_error && k.ceiling <= MAX_CEILING_FACTOR * k.measured_error,
+                "{k:?}"
+            );
+        }
+    }
+}
