@@ -10,6 +10,7 @@ pub mod benchmarks;
 pub mod figure;
 pub mod report;
 pub mod runner;
+pub mod setups;
 
 use std::path::{Path, PathBuf};
 

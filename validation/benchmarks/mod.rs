@@ -1,16 +1,17 @@
-//! The registry: every benchmark, once, in report order. Adding a benchmark is
-//! adding one file here and one line in [`all`].
+//! The registry: every benchmark, once, in report order. Each benchmark is a folder
+//! `validation/benchmarks/<name>/` holding its metric code (`mod.rs`) and a `README.md`
+//! (what it reproduces, references, bars, cost, measurements). Adding a benchmark is
+//! adding one folder here and one line in [`all`]; set-ups shared by several benchmarks
+//! and tests live in [`crate::setups`].
 
 pub mod dem_contact;
 pub mod fluid_verification;
 pub mod fractal_profile;
 pub mod fractal_surface;
-pub mod free_settling;
 pub mod ib_drag_verification;
 pub mod sludge_line;
 pub mod terminal_velocity;
 pub mod unresolved_rebound;
-pub mod unresolved_scene;
 pub mod wake_drag;
 pub mod wall_settling;
 

@@ -12,11 +12,9 @@
 //! speed change over the last 10 % of the run 0.19 %); with the linear forcing (the default
 //! before): v = 0.04347 m/s (-2.76 %, Re_p = 7.25, last-10 % change 0.12 %). With
 //! W = 10 d it failed (-3.19 %): the lateral periodic images cost ~1.5 % at W = 10 d and
-//! still ~1 % at 12 d; the box study is in `validation/benchmarks/free_settling.rs`.
+//! still ~1 % at 12 d; the box study is in `validation/benchmarks/ib_drag_verification/README.md`.
 
-use proppant_validation::benchmarks::free_settling::{
-    run_free_settling, FreeSettlingSetup, FULL_SIZE,
-};
+use proppant_validation::setups::free_settling::{run_free_settling, FreeSettlingSetup, FULL_SIZE};
 
 #[test]
 #[ignore]
@@ -48,7 +46,7 @@ fn free_sphere_reaches_the_clift_grace_weber_terminal_velocity_at_10_cells_per_d
 /// position within a cell; this sphere sits a quarter cell off a grid node.)
 #[test]
 fn free_sphere_in_a_periodic_array_settles_at_the_zick_homsy_velocity() {
-    use proppant_validation::benchmarks::free_settling::run_free_array;
+    use proppant_validation::setups::free_settling::run_free_array;
     let run = run_free_array(0.064, 10.0, [0.25, 0.25, 0.25], 20_000).unwrap();
     eprintln!("{run:?}");
     assert!(run.converged && run.reynolds < 0.01, "{run:?}");
@@ -64,7 +62,7 @@ fn free_sphere_in_a_periodic_array_settles_at_the_zick_homsy_velocity() {
 /// Box study (ignored; not a pass/fail test): one free-settling run with the box given by
 /// `PROPPANT_FREE_SETTLING="cells_per_diameter,lateral,height,duration"` (default
 /// `FULL_SIZE`); prints the speed every 1/20 of the run and the result. The box-study table
-/// in `validation/benchmarks/free_settling.rs` was measured with it.
+/// in `validation/benchmarks/ib_drag_verification/README.md` was measured with it.
 #[test]
 #[ignore]
 fn free_settling_box_study() {

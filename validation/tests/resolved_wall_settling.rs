@@ -1,5 +1,5 @@
 //! Cheap properties of the `wall-settling` Stokes-limit machinery
-//! (`validation/benchmarks/wall_settling.rs`), plus the box study (ignored; run with
+//! (`validation/benchmarks/wall_settling/`), plus the box study (ignored; run with
 //! `PROPPANT_WS="d_over_a,cells,Lx_over_a,aspect,half(0/1),tolerance,max_steps[,offset_x,offset_z]" cargo test
 //! --release --test resolved_wall_settling -- --ignored --nocapture`; the default forcing, or the
 //! linear one with `PROPPANT_WS_LINEAR` set).

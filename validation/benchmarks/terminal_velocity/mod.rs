@@ -3,7 +3,7 @@
 //! ratios x_cfd/d = 1.0 ... 6.66, with Model A and B, Di Felice and Koch-Hill drag and the
 //! three void-fraction schemes, against the terminal velocity of eqs 1.1-1.3.
 
-use super::unresolved_scene as scene;
+use crate::setups::unresolved_scene as scene;
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,

@@ -4,7 +4,7 @@
 //! e = 0.051 and E = 5e6 Pa. Reported: the pre-impact collision Stokes number (eq 4.2)
 //! and the restitution coefficient from the peak rebound height (eq 4.1).
 
-use super::unresolved_scene as scene;
+use crate::setups::unresolved_scene as scene;
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,

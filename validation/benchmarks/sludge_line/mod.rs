@@ -4,7 +4,7 @@
 //! the settling rate of the uppermost ~0.5 % of the particles against Richardson-Zaki
 //! (eq 2.1, exponent for the single-particle Re_p).
 
-use super::unresolved_scene as scene;
+use crate::setups::unresolved_scene as scene;
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,

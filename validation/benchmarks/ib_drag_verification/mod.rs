@@ -28,7 +28,7 @@
 //!   cross-section (blockage 1.6 %) gives Cd 0.18 % lower than the 10 d one, so the box
 //!   is not the error; the step (2.34e-5 s instead of 2.78e-5 s) changes Cd by 0.13 %;
 //! - (full tier, 8-12 cells per diameter) a FREE sphere settling from rest (issue 7,
-//!   Done-when; [`super::free_settling`]): terminal velocity over the Clift-Grace-Weber
+//!   Done-when; [`crate::setups::free_settling`]): terminal velocity over the Clift-Grace-Weber
 //!   one, gated at 3 % at 10 cells per diameter.
 //!
 //! Resolution `x/d=<1/N>`: N nominal cells per diameter. In the periodic array the box
@@ -36,7 +36,9 @@
 //! half a cell of N (reported in the notes). The bar (issue 7) is 3 % at 10 cells per
 //! diameter; other resolutions are reported for convergence.
 
-use super::free_settling::{run_free_array, run_free_settling, FreeSettlingSetup, FULL_SIZE};
+use crate::setups::free_settling::{
+    run_free_array, run_free_settling, FreeSettlingSetup, FULL_SIZE,
+};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
