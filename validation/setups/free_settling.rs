@@ -7,40 +7,11 @@
 //! with zero net volume flux along z (mean-velocity forcing at 0, so the displaced fluid
 //! flows back as in a closed container); blockage (pi/4) (d/W)^2. Newton's law per step
 //! ([`step_free_spheres`]): hydrodynamic force by momentum exchange with the internal-fluid
-//! term, buoyancy eq 3.34, weight.
-//!
-//! Measured at 10 cells/d, W = 10 d (blockage 0.79 %), 0.12 s from rest (2426 steps):
-//! - H = 12 d (1.2 million cells, 43 min on the loaded shared machine): v = 0.04349 m/s =
-//!   0.9728 v_t (-2.72 %); but the speed increments grew again after t ~ 0.096 s: after
-//!   ~8 d of fall the sphere met the periodic image of its own starting wake (drafting);
-//! - H = 16 d (1.6 million cells, 21 min): identical to H = 12 d up to t ~ 0.08 s, then no
-//!   re-acceleration: v = 0.04328 m/s = 0.9681 v_t (-3.19 %, Re_p = 7.21), fell 9.1 d.
-//!
-//! Box study (H = 16 d, 0.12 s; v / v_t(CGW) - 1 at the end of the run, change over the last
-//! 10 % of the run in brackets):
-//!
-//! | cells/d | W = 10 d         | W = 12 d         | W = 14 d         |
-//! |---------|------------------|------------------|------------------|
-//! | 8       | -3.53 % (0.10 %) | -3.04 % (0.19 %) | -2.77 % (0.22 %) |
-//! | 10      | -3.19 % (0.11 %) | -2.76 % (0.12 %) | not run          |
-//!
-//! Both effects lower the speed. The lateral periodic images (hindered settling) cost
-//! 0.49 % (W = 10 -> 12 d) and 0.27 % (12 -> 14 d) at 8 cells/d and 0.43 % (10 -> 12 d) at
-//! 10 cells/d; all three steps fit a (d/W)^2 law, ~150 % (d/W)^2 (the earlier W = 6 d -> 9 d
-//! step, ~3 %, fits it too), i.e. ~1.5 % at W = 10 d and ~1.0 % at W = 12 d still; the
-//! unbounded-box values by that law are ~-2.0 % (8 cells/d) and ~-1.7 % (10 cells/d).
-//! Refining from 8 to 10 cells/d raises the speed by 0.34 % (W = 10 d) and 0.28 % (12 d):
-//! the residual falls with resolution, as an effective sphere size above nominal would
-//! (most fixed-array rows give K high at these resolutions). So at 10 cells/d the W = 10 d
-//! shortfall (-3.19 %) was about half box (~1.5 %), half the rest (~1.7 %: IB resolution,
-//! not-quite-terminal by ~0.1-0.2 %, and the Clift-Grace-Weber correlation's own scatter;
-//! the independent FEM drag is 1.2 % above it at Re = 10).
-//!
-//! The full-size configuration ([`FULL_SIZE`]) is W = 12 d, H = 16 d: -2.76 % at 10 cells/d
-//! with the linear forcing, within the 3 % bar by 0.24 % (2.3 million cells, 64 min on the
-//! loaded shared machine), and -2.78 % with the quadratic forcing, the default since
-//! 2026-12-15 (35 min). The table above is the linear forcing's; at 8 cells/d in a periodic
-//! 8 d x 8 d x 12 d box the two give -4.04 % (linear) and -4.20 % (quadratic).
+//! term, buoyancy eq 3.34, weight. Run it with [`run_free_settling`] on a
+//! [`FreeSettlingSetup`] ([`FULL_SIZE`] is the Done-when box); [`run_free_array`] settles a
+//! sphere in a periodic array. Used by `ib-drag-verification` and
+//! `validation/tests/resolved_free_settling.rs`; the box study that chose [`FULL_SIZE`] is in
+//! `validation/benchmarks/ib_drag_verification/README.md`.
 
 use proppant::correlations::{terminal_velocity, DragLaw, SettlingSphere};
 use proppant::coupling::resolved::{step_free_spheres, FreeSphere, FreeSphereBuffers, IbCoupling};
@@ -70,7 +41,8 @@ pub struct FreeSettlingSetup {
 }
 
 /// The Done-when configuration (issue 7): 10 cells per diameter, periodic 12 d x 12 d
-/// laterally (blockage 0.55 %), 16 d vertically, 0.12 s from rest (see the module docs).
+/// laterally (blockage 0.55 %), 16 d vertically, 0.12 s from rest (box study in
+/// `validation/benchmarks/ib_drag_verification/README.md`).
 pub const FULL_SIZE: FreeSettlingSetup = FreeSettlingSetup {
     cells_per_diameter: 10.0,
     lateral: 12.0,

@@ -1,6 +1,8 @@
 //! `dem-contact`: single normal and oblique impacts of the DEM contact law against the
 //! requested restitution coefficient, the analytic Hertz contact time (seed eq 3.5) and
 //! LIGGGHTS 3.8 runs of the same impacts (reference-data/dem_single_impact_liggghts.csv).
+//!
+//! Set-up, references, bars and cost: `validation/benchmarks/dem_contact/README.md`.
 
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,

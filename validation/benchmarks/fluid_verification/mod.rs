@@ -4,6 +4,8 @@
 //! divergence after projection, each at three or more resolutions.
 //!
 //! The case functions are public so the integration tests run the same code.
+//!
+//! Set-up, references, bars and cost: `validation/benchmarks/fluid_verification/README.md`.
 
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,

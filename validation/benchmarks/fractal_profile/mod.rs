@@ -1,6 +1,8 @@
 //! `fractal-profile` (seed section 4.4, Fig 4.14): recovery of the prescribed
 //! fractal dimension of 1-D fBm profiles (Saupe 1988 Fourier filtering) by the
 //! Welch-PSD slope and by roughness-length (Malinverno 1990, seed eq 4.3).
+//!
+//! Set-up, references, bars and cost: `validation/benchmarks/fractal_profile/README.md`.
 
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,

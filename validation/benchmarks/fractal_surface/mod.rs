@@ -1,6 +1,8 @@
 //! `fractal-surface` (seed section 4.4, Table 4.8): Brown (1995) spectral
 //! surfaces with D = 2.1, 2.25, 2.5; every row and column profile measured with
 //! the 1-D Welch-PSD and roughness-length estimators of `fractal-profile`.
+//!
+//! Set-up, references, bars and cost: `validation/benchmarks/fractal_surface/README.md`.
 
 use super::fractal_profile::{psd_options, rl_options};
 use crate::figure::Heatmap;

@@ -1,40 +1,12 @@
-//! `ib-drag-verification`: drag on fixed resolved spheres against published/computed
-//! references (seed section 3.1.4, verification of the IB coupling):
-//!
-//! - a sphere in a simple-cubic periodic array at Re -> 0 (Stokes), K = F / (6 pi mu a U)
-//!   with U the superficial velocity, against Zick & Homsy (1982) Table 2 / Sangani &
-//!   Acrivos (1982) (`reference-data/zick_homsy_1982_simple_cubic_K.csv`); the flow is
-//!   driven by a uniform pressure gradient that holds the bulk velocity (mean-velocity
-//!   forcing, with the coupling's lead so that the field at the end of each coupled step
-//!   carries the target flux, see [`proppant::coupling::resolved`]), and marched to a steady
-//!   state; rows for the default quadratic forcing (`array c=<c>`) and for the linear option
-//!   (`array c=<c> linear`), both gated at 3 % at 10 cells per diameter;
-//! - an isolated fixed sphere in a uniform stream at Re_p = 1, 10, 54, 100 (full tier)
-//!   against the independent FEM solution (`reference-data/isolated_sphere_cd_computed.csv`),
-//!   in a 10 d x 10 d cross-section (blockage 0.8 %) with periodic sides, 5 d upstream and
-//!   15 d downstream ([`ISOLATED_FULL`], the default quadratic forcing); gated at 3 % at 8
-//!   cells per diameter. Measured (2026-12-15): with the quadratic forcing at 8 cells per
-//!   diameter Re = 54 1.6019 (+6.05 %), Re = 10 4.4664 (+3.64 %): both over the bar; at 10
-//!   cells per diameter Re = 54 1.5660 (+3.68 %, 900 steps, 692 s); with
-//!   the linear forcing (the default then; Cd, error against the FEM, steps to steady):
-//!   8 cells per diameter:
-//!   Re = 10: 4.3991 (+2.08 %, 2200), Re = 54: 1.5665 (+3.71 %, 750), Re = 100: 1.1651
-//!   (+7.06 %, 750); 10 cells per diameter: Re = 54: 1.5418 (+2.07 %, 900), Re = 100:
-//!   1.1261 (+3.48 %, 950); 12 cells per diameter: Re = 54: 1.5523 (+2.77 %, 1100). The
-//!   drag is high, as in the Stokes array at 8-10 cells per diameter (the sharp forcing's
-//!   effective size and its dependence on where the surface cuts the faces, see
-//!   [`proppant::coupling::resolved`]); it falls from 8 to 10 cells per diameter but not
-//!   monotonically (Re = 54: +3.71, +2.07, +2.77 % at 8, 10, 12). Set-up checks at Re = 54, 8 cells per diameter: a 7 d
-//!   cross-section (blockage 1.6 %) gives Cd 0.18 % lower than the 10 d one, so the box
-//!   is not the error; the step (2.34e-5 s instead of 2.78e-5 s) changes Cd by 0.13 %;
-//! - (full tier, 8-12 cells per diameter) a FREE sphere settling from rest (issue 7,
-//!   Done-when; [`crate::setups::free_settling`]): terminal velocity over the Clift-Grace-Weber
-//!   one, gated at 3 % at 10 cells per diameter.
-//!
-//! Resolution `x/d=<1/N>`: N nominal cells per diameter. In the periodic array the box
-//! holds a whole number of cells, n = round(N L/d), so the realised d/h = n d/L is within
-//! half a cell of N (reported in the notes). The bar (issue 7) is 3 % at 10 cells per
-//! diameter; other resolutions are reported for convergence.
+//! `ib-drag-verification` (seed section 3.1.4, eqs 3.24-3.34: verification of the resolved
+//! coupling): drag on fixed resolved spheres in a simple-cubic periodic array at Stokes flow
+//! against Zick & Homsy (1982) / Sangani & Acrivos (1982), for the default quadratic and the
+//! linear IB forcing; and (full tier) an isolated sphere at Re_p = 1-100 against an
+//! independent FEM solution ([`ISOLATED_FULL`]), a free sphere in the array, and a free
+//! sphere settling from rest ([`crate::setups::free_settling`]) against Clift-Grace-Weber.
+//! Resolution `x/d=<1/N>`: N nominal cells per diameter; the bar is 3 % at 10 (8 for the
+//! isolated sphere). Set-up, references, bars, cost and the measurements:
+//! `validation/benchmarks/ib_drag_verification/README.md`.
 
 use crate::setups::free_settling::{
     run_free_array, run_free_settling, FreeSettlingSetup, FULL_SIZE,
@@ -383,13 +355,9 @@ pub fn run_isolated_with(
     })
 }
 
-/// Which isolated-sphere rows the full tier runs. Measured at 8 cells per diameter
-/// (1.02e6 cells, one thread on the shared 2-core machine, 0.4-1.3 s per step): steady
-/// after 750 steps at Re = 54 (748 s) and at Re = 100 (667 s), and at Re = 10 the rule
-/// "at least one flow-through" takes 2200 steps of the explicit viscous bound
-/// h^2 / (16 nu) (1957 s). The step count grows with 1/h (CFL) or 1/h^2 (viscous) and the cells
-/// with 1/h^3, so 16 cells per diameter (8e6 cells) is left out, and Re = 1 (21 600 steps
-/// at 8 cells per diameter, hours) runs at 8 cells per diameter only.
+/// Which isolated-sphere rows the full tier runs: up to 12 cells per diameter (16 would be
+/// 8e6 cells), Re = 1 (21 600 steps at 8 cells per diameter) at 8 only; the step counts and
+/// wall times behind this are in the README's measurements.
 fn isolated_runs_at(reynolds: f64, cells_per_diameter: f64) -> bool {
     let max_cells = if reynolds < 10.0 { 8.0 } else { 12.0 };
     cells_per_diameter <= max_cells + 1e-9

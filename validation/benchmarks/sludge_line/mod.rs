@@ -3,6 +3,8 @@
 //! no-slip fluid walls at top and bottom, no DEM walls, particles destroyed at the bottom;
 //! the settling rate of the uppermost ~0.5 % of the particles against Richardson-Zaki
 //! (eq 2.1, exponent for the single-particle Re_p).
+//!
+//! Set-up, references, bars and cost: `validation/benchmarks/sludge_line/README.md`.
 
 use crate::setups::unresolved_scene as scene;
 use crate::{

@@ -2,6 +2,8 @@
 //! density 2400 kg/m^3 settling from rest in the 8 mm box of section 4.2.1, at mesh
 //! ratios x_cfd/d = 1.0 ... 6.66, with Model A and B, Di Felice and Koch-Hill drag and the
 //! three void-fraction schemes, against the terminal velocity of eqs 1.1-1.3.
+//!
+//! Set-up, references, bars and cost: `validation/benchmarks/terminal_velocity/README.md`.
 
 use crate::setups::unresolved_scene as scene;
 use crate::{

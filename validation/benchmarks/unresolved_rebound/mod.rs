@@ -3,6 +3,8 @@
 //! 8 mm box (x_cfd = 3.33 d, Di Felice, Model A, interval 100), hitting a DEM plane with
 //! e = 0.051 and E = 5e6 Pa. Reported: the pre-impact collision Stokes number (eq 4.2)
 //! and the restitution coefficient from the peak rebound height (eq 4.1).
+//!
+//! Set-up, references, bars and cost: `validation/benchmarks/unresolved_rebound/README.md`.
 
 use crate::setups::unresolved_scene as scene;
 use crate::{

@@ -1,27 +1,12 @@
 //! `wake-drag` (seed section 4.3.4, Figs 4.11-4.12, Table 4.7): two fixed 0.4 mm spheres
 //! in line in a uniform stream at Re_p = 54 (mu = 0.003, rho = 1000), slip-walled square
-//! cross-section, uniform inlet, lead sphere five diameters from the inlet, trailing
-//! sphere at centre distance L. Output: trailing-sphere drag over the isolated-sphere
-//! drag from the same solver, domain and resolution (`L/d=<v>`, metric `drag-ratio`),
-//! against the independent finite-element solution at Re = 54
-//! (`reference-data/tandem_spheres_drag_ratio_Re54_computed.csv`) -- a COMPUTED reference:
-//! the seed compared with Zhu, Liang & Fan (1994) experiments, whose numbers are not in
-//! the stored material. Also reported: the seed's normalisation by the Dalla Valle drag
-//! (eqs 1.2-1.4), metric `drag-ratio-dallavalle`.
-//!
-//! Measured outside the suite (2026-12-15, the quick box, L/d = 2, [`drags`]): trailing
-//! ratio with the linear forcing 0.4933 at 8 cells/d (+2.86 %, 85 s for both runs, slip
-//! sides) and 0.5026 at 10 cells/d (+4.80 %, 646 s on the loaded machine): it does NOT
-//! fall with refinement in the 5 d box, whose slip walls confine the wake (see
-//! [`geometry`]). The quadratic forcing (the default) gives 0.4940 at 8 cells/d. Periodic
-//! sides (the same flow, FFT pressure solve) made the runs 3x faster, so the quick tier
-//! reports 10 cells/d too (not gated); the full tier (12.5 d box, 8, 10, 16 cells/d) is the
-//! refinement study. Full-tier box, L/d = 2 only, quadratic forcing (measured outside the
-//! suite, one thread each): 8 cells/d isolated Cd 1.5962 (FEM 1.5105), lead 0.9195 and
-//! trailing 0.4682 of the isolated drag (FEM trailing 0.4796: -2.37 %; 452 s + 568 s);
-//! 10 cells/d Cd 1.5600, lead 0.9216, trailing 0.4745 (-1.05 %; 1251 s + 1573 s): in the
-//! seed's box the error falls with refinement. Quick box at 10 cells/d (default forcing):
-//! 0.5042 (+5.12 %).
+//! cross-section, uniform inlet, lead sphere upstream, trailing sphere at centre distance L.
+//! Output: trailing-sphere drag over the isolated-sphere drag from the same solver, domain
+//! and resolution (`L/d=<v>`, metric `drag-ratio`), against the independent finite-element
+//! solution at Re = 54 (`reference-data/tandem_spheres_drag_ratio_Re54_computed.csv`, a
+//! COMPUTED reference); also the seed's normalisation by the Dalla Valle drag (eqs 1.2-1.4),
+//! metric `drag-ratio-dallavalle`. Set-up, references, bars, cost and the measurements:
+//! `validation/benchmarks/wake_drag/README.md`.
 
 use super::ib_drag_verification::Lateral;
 use crate::{

@@ -1,55 +1,16 @@
 //! `wall-settling` (seed section 4.3.3, Fig 4.10, Tables 4.5-4.6): a 0.5 mm sphere midway
 //! between two parallel no-slip walls (gap a along y).
 //!
-//! - `stokes d/a=<v>`: Stokes limit (mu = 1 Pa s, Re_p = 5e-4). The sphere is given a
-//!   prescribed velocity U = 1 mm/s along z at a frozen position (quasi-static: in Stokes flow
-//!   the steady force depends on the instantaneous position only; U moves it 1e-6 d over a
-//!   run), and the explicit solver runs to steady (`run_to_steady`, largest force change
-//!   over 50 steps below 1e-4 of the force; ~4 (a/h)^2 steps: the time to steady is gap
-//!   diffusion, a^2 / nu, not the box). v_w/v_t = 3 pi mu d U / F, against Faxen's
-//!   mid-plane series (`reference-data/faxen_midplane_series_computed.csv`) at the realised
-//!   d/a, gated at 3 % for d/a <= 0.4 (issue 7), reported above; rows for the default
-//!   quadratic forcing (`stokes d/a=<v>`) and for the linear option (`stokes d/a=<v>
-//!   linear`).
+//! - `stokes d/a=<v>[ linear]`: the Stokes limit, a prescribed velocity at a frozen position
+//!   run to steady in a periodic (x, z) box with zero net flux whose aspect cancels the 2-D
+//!   dipole images ([`IMAGE_FREE_ASPECT`], half gap meshed); v_w/v_t = 3 pi mu d U / F
+//!   against Faxen's mid-plane series at the realised d/a ([`stokes_ratio`]), gated at 3 %
+//!   for d/a <= 0.4;
+//! - `re7 d/a=<v>` (full tier): the seed's free settling in the seed's closed box, against
+//!   Novotny's f_w for context.
 //!
-//!   Box: only the half gap below the mid-plane is meshed (slip plane there: the mirror
-//!   symmetry; equal to the full gap to round-off, `tests/resolved_wall_settling.rs`),
-//!   periodic Lx x Lz in (x, z) with zero net flux along z (sphere and fluid together,
-//!   as through any plane of an unbounded slit far from the sphere). Far from the sphere
-//!   the slit flow is a 2-D pressure dipole ~ 1/r^2 (Liron & Mochon 1976); the images of a
-//!   square box add a back-flow that lowers v_w/v_t by ~ 0.28 (a/L)^2 at d/a = 0.4 (measured:
-//!   0.554, 0.593, 0.605 at L = 2a, 3a, 4a, 8 cells per diameter, Faxen 0.629), so the box is
-//!   the rectangle Lz/Lx = [`IMAGE_FREE_ASPECT`] whose dipole lattice sum vanishes
-//!   ([`dipole_image_sum`]), and the mean pressure gradient the zero-flux forcing needs
-//!   (rho G on the sphere's volume, 2 % of the force at Lx = 2a) is removed. What is left
-//!   decays like exp(-pi Lz / a) with oscillation (Papkovich-Fadle-type modes). Box study,
-//!   d/a = 0.4, 8 cells per diameter, sphere centre on a grid node: Lx/a = 2.1, 2.5, 3.6, 4.2
-//!   (Lz/a = 1.1, 1.3, 1.9, 2.2) give 0.6314, 0.6361, 0.6309, 0.6308: the quick tier's
-//!   Lx = 2.1a is within 0.1 % of Lx = 4.2a (Lz = 1.3a would be 0.8 % off), and at 9.6 cells
-//!   per diameter Lx = 2.08a and 4.92a give 0.6166 and 0.6172 (0.1 %); both tiers use 2.1a.
-//!   Faxen: 0.6288. Convergence: tolerance 1e-4 against 2e-5 changes v_w/v_t by 0.03 %.
-//!   What is left is the IB discretisation: the centre on a node or shifted by half a cell
-//!   along x and z gives 0.6314 / 0.6176 at 8 cells per diameter, 0.6077 / 0.6111 at 8.8
-//!   (0.6074 at a quarter cell), 0.6166 / 0.6117 at 9.6 with the linear interpolated
-//!   forcing on the covered faces (0-3.5 % too much drag, not monotone in the resolution).
-//!   With the quadratic first-layer forcing (the default since 2026-12-15,
-//!   [`proppant::coupling::resolved`]), over the positions 0, (1/4, 0), (1/2, 1/2) cells:
-//!   -2.40 / -2.13 / -2.01 % against Faxen at 8, -1.49 / -1.69 / -1.91 % at 8.8 and
-//!   -1.80 / -1.76 / -1.67 % at 9.6 cells per diameter (`tests/resolved_ib_study.rs`):
-//!   1.7-2.2 % too much drag, within 0.4 % of each other.
-//! - The seed's mesh pair (x/d = 0.1 vs 0.05, d/a = 0.4, linear forcing, box study test
-//!   `wall_settling_box_study` with Lx = 2.1a requested, measured 2026-12-15): at 10 cells
-//!   per diameter the half gap rounds to 13 cells (realised d/a = 0.3846, Lx = 2.08a):
-//!   v_w/v_t 0.6401 vs Faxen 0.6408 there (-0.11 %), 2450 steps, 11 s; at 20 cells per
-//!   diameter (d/a = 0.4, Lx = 2.52a): 0.6231 vs 0.6288 (-0.91 %), 7800 steps, 407 s. The
-//!   errors against Faxen differ by 0.8 % (the seed's claim: < 2 %), though the two runs
-//!   are not at the same realised d/a and box. With the quadratic forcing (the default
-//!   since; same boxes): 0.6300 (-1.69 %, 2400 steps, 10 s) and 0.6229 (-0.94 %, 7800
-//!   steps, 490 s): they differ by 0.75 %.
-//! - `re7 d/a=<v>` (full tier): the seed's free settling (rho_p = 2600, mu = 0.003) from
-//!   rest in the seed's closed 5 mm x 6 mm box (slip x and z faces, Table 4.6), v_w / v_t
-//!   with v_t the Clift-Grace-Weber terminal velocity, reported against Novotny's f_w (seed
-//!   eqs 2.5-2.6) for context (Tachibana & Kitasho 1976 not available).
+//! Set-up, references, bars, cost and the box and forcing studies:
+//! `validation/benchmarks/wall_settling/README.md`.
 
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
@@ -69,7 +30,7 @@ use std::f64::consts::PI;
 const DIAMETER: f64 = 5.0e-4;
 const TOLERANCE_PCT: f64 = 3.0;
 /// Lx / a of the Stokes box (Lz = IMAGE_FREE_ASPECT Lx = 1.1a), both tiers: within 0.1 % of
-/// Lx = 4.2-4.9a at 8 and 9.6 cells per diameter (box study in the module doc).
+/// Lx = 4.2-4.9a at 8 and 9.6 cells per diameter (box study in the README).
 pub const LATERAL_OVER_GAP: f64 = 2.1;
 /// run_to_steady tolerance of the Stokes runs (measured: 1e-4 against 2e-5 changes
 /// v_w/v_t by 0.03 % at d/a = 0.4, 8 cells per diameter, 0.05 % with the centre off-node).
