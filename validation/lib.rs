@@ -11,6 +11,7 @@ pub mod figure;
 pub mod gate;
 pub mod report;
 pub mod runner;
+pub mod setups;
 
 use std::path::{Path, PathBuf};
 
