@@ -4,14 +4,14 @@
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use proppant::analysis::{count_contacts, mean_nearest_neighbour_distance};
-use proppant::correlations::{terminal_settling, DragLaw, SettlingSphere};
+use proppant::correlations::{terminal_settling, SettlingSphere, SingleSphereDrag};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn settling(c: &mut Criterion) {
     let mut group = c.benchmark_group("terminal-settling");
     let sphere = SettlingSphere::new(0.5e-3, 2600.0, 1000.0, 0.003);
-    for law in DragLaw::ALL {
+    for law in SingleSphereDrag::ALL {
         group.bench_function(law.name(), |b| {
             b.iter(|| terminal_settling(black_box(&sphere), law).unwrap())
         });

@@ -1,7 +1,9 @@
 //! Property tests of `proppant::analysis` against brute-force or exact answers.
 
 use proppant::analysis::*;
-use proppant::correlations::{terminal_settling, DragLaw, HinderedSettling, SettlingSphere};
+use proppant::correlations::{
+    terminal_settling, HinderedSettling, SettlingSphere, SingleSphereDrag,
+};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -91,7 +93,7 @@ proptest! {
 #[test]
 fn synthetic_sludge_line_settles_at_the_hindered_rate() {
     let sphere = SettlingSphere::new(0.5e-3, 2600.0, 1000.0, 0.003);
-    let single = terminal_settling(&sphere, DragLaw::DallaValle).unwrap();
+    let single = terminal_settling(&sphere, SingleSphereDrag::DallaValle).unwrap();
     let hindered = single.velocity
         * HinderedSettling::RichardsonZaki
             .factor(0.2, single.reynolds)

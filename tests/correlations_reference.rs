@@ -20,9 +20,12 @@ fn drag_coefficients_match_the_computed_table() {
     let re = t.column("Re").unwrap();
     assert!(re.len() >= 16);
     for (column, law) in [
-        ("Cd_DallaValle", DragLaw::DallaValle),
-        ("Cd_SchillerNaumann_CFDEM", DragLaw::SchillerNaumann),
-        ("Cd_Stokes", DragLaw::Stokes),
+        ("Cd_DallaValle", SingleSphereDrag::DallaValle),
+        (
+            "Cd_SchillerNaumann_CFDEM",
+            SingleSphereDrag::SchillerNaumann,
+        ),
+        ("Cd_Stokes", SingleSphereDrag::Stokes),
     ] {
         for (re, cd) in re.iter().zip(t.column(column).unwrap()) {
             let ours = law.drag_coefficient(*re).unwrap();
@@ -61,7 +64,7 @@ fn terminal_velocities_match_the_computed_table() {
     let re_t = t.column("Re_t").unwrap();
     assert_eq!(t.len(), 6);
     for i in 0..t.len() {
-        let law = DragLaw::from_name(&laws[i]).unwrap();
+        let law = SingleSphereDrag::from_name(&laws[i]).unwrap();
         let sphere = SettlingSphere {
             particle_diameter: d[i],
             particle_density: rho_p[i],
@@ -88,7 +91,7 @@ fn terminal_velocities_match_the_computed_table() {
 fn issue_example_dalla_valle_terminal_velocity() {
     // Issue 2: d = 0.5 mm, rho_s = 2600, rho_f = 1000, mu = 0.003 -> 0.04176 m/s, Re_p = 6.96 (0.1 %).
     let sphere = SettlingSphere::new(0.5e-3, 2600.0, 1000.0, 0.003);
-    let t = terminal_settling(&sphere, DragLaw::DallaValle).unwrap();
+    let t = terminal_settling(&sphere, SingleSphereDrag::DallaValle).unwrap();
     assert!(rel(t.velocity, 0.04176) < 1e-3, "{t:?}");
     assert!(rel(t.reynolds, 6.96) < 1e-3, "{t:?}");
     let re = particle_reynolds(1000.0, 0.5e-3, t.velocity, 0.003).unwrap();
@@ -156,7 +159,7 @@ fn limits() {
     // Stokes regime: every finite-Re law except Dalla Valle tends to the closed form.
     let fine = SettlingSphere::new(5e-6, 2650.0, 1000.0, 1e-3);
     let stokes = stokes_terminal_velocity(&fine).unwrap();
-    let sn = terminal_velocity(&fine, DragLaw::SchillerNaumann).unwrap();
+    let sn = terminal_velocity(&fine, SingleSphereDrag::SchillerNaumann).unwrap();
     assert!(rel(sn, stokes) < 1e-3);
     // C -> 0 and d/a -> 0: no attenuation.
     for law in HinderedSettling::ALL {
@@ -188,12 +191,12 @@ fn refusals_name_the_field() {
     };
     let mut sphere = SettlingSphere::new(-0.5e-3, 2600.0, 1000.0, 0.003);
     check(
-        terminal_velocity(&sphere, DragLaw::DallaValle).unwrap_err(),
+        terminal_velocity(&sphere, SingleSphereDrag::DallaValle).unwrap_err(),
         "particle_diameter",
     );
     sphere.particle_diameter = f64::NAN;
     check(
-        terminal_velocity(&sphere, DragLaw::Stokes).unwrap_err(),
+        terminal_velocity(&sphere, SingleSphereDrag::Stokes).unwrap_err(),
         "particle_diameter",
     );
     check(
@@ -262,7 +265,7 @@ mod properties {
             log_mu in -3.5f64..-1.0,
             law_index in 0usize..4,
         ) {
-            let law = DragLaw::ALL[law_index];
+            let law = SingleSphereDrag::ALL[law_index];
             let sphere = SettlingSphere::new(10f64.powf(log_d), rho_s, 1000.0, 10f64.powf(log_mu));
             let t = terminal_settling(&sphere, law).unwrap();
             let v = terminal_velocity_for_drag_coefficient(&sphere, t.drag_coefficient).unwrap();

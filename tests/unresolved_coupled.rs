@@ -5,7 +5,7 @@
 
 use proppant::coupling::unresolved::forces::model_a_implicit_reaction;
 use proppant::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, DragLaw, VelocitySampling,
+    CoupledSimulation, CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling,
     VoidFractionScheme,
 };
 use proppant::dem::{
@@ -52,7 +52,7 @@ fn periodic_box(
     let fluid = FluidSolver::new(grid, Boundaries::triply_periodic(), 1000.0, 3e-3).unwrap();
     let settings = CouplingSettings {
         model,
-        drag: DragLaw::DiFelice,
+        drag: SuspensionDragLaw::DiFelice,
         scheme,
         dem_steps_per_cfd_step: 20,
         velocity_sampling,
@@ -180,7 +180,7 @@ fn neutrally_buoyant_particle_at_rest_stays_at_rest() {
             let fluid = FluidSolver::new(grid, Boundaries::closed_box(), 1000.0, 3e-3).unwrap();
             let settings = CouplingSettings {
                 model,
-                drag: DragLaw::DiFelice,
+                drag: SuspensionDragLaw::DiFelice,
                 scheme,
                 dem_steps_per_cfd_step: 20,
                 velocity_sampling,
@@ -229,7 +229,7 @@ fn removed_particles_do_not_enter_d_alpha_dt() {
         let fluid = FluidSolver::new(grid, Boundaries::channel_z_walls(), 1000.0, 3e-3).unwrap();
         let settings = CouplingSettings {
             model,
-            drag: DragLaw::DiFelice,
+            drag: SuspensionDragLaw::DiFelice,
             scheme: VoidFractionScheme::Divided,
             dem_steps_per_cfd_step: 20,
             velocity_sampling: VelocitySampling::Kernel,

@@ -7,8 +7,8 @@
 
 use proppant::coupling::unresolved::forces::model_a_implicit_reaction;
 use proppant::coupling::unresolved::{
-    particle_force, sphere_volume, CouplingDomain, CouplingModel, DragLaw, FluidAtParticle,
-    FluidProperties, ParticleStencils, VoidFractionScheme,
+    particle_force, sphere_volume, CouplingDomain, CouplingModel, FluidAtParticle, FluidProperties,
+    ParticleStencils, SuspensionDragLaw, VoidFractionScheme,
 };
 use proppant::fluid::Grid;
 use proptest::prelude::*;
@@ -89,7 +89,7 @@ proptest! {
             st.build(&domain, &scheme, &pos, &radii).unwrap();
             st.void_fraction(&domain.grid, &radii, &mut alpha);
             for model in [CouplingModel::ModelA, CouplingModel::ModelB] {
-                for law in [DragLaw::DiFelice, DragLaw::KochHill] {
+                for law in [SuspensionDragLaw::DiFelice, SuspensionDragLaw::KochHill] {
                     let mut on_particles = [0.0; 3];
                     for p in 0..pos.len() {
                         let at = FluidAtParticle {

@@ -1,12 +1,14 @@
 //! Drag coefficient of a single rigid sphere, C_D(Re_p), and the drag force of seed
-//! eq 1.4. Re_p is the particle Reynolds number of seed eq 1.2.
+//! eq 1.4. Re_p is the particle Reynolds number of seed eq 1.2. (The drag of a particle
+//! among others, Di Felice or Koch-Hill, is a suspension drag law of the unresolved
+//! coupling: `crate::coupling::unresolved::drag`.)
 
 use crate::error::require_positive;
 use crate::{Error, Result};
 
-/// A single-sphere drag law C_D(Re_p).
+/// A single-sphere drag coefficient correlation C_D(Re_p).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum DragLaw {
+pub enum SingleSphereDrag {
     /// C_D = 24/Re_p (Stokes 1851; seed section 2.1.1).
     Stokes,
     /// C_D = (0.63 + 4.8/sqrt(Re_p))^2 (Dalla Valle 1948; seed eq 1.3).
@@ -18,29 +20,29 @@ pub enum DragLaw {
     CliftGraceWeber,
 }
 
-impl DragLaw {
+impl SingleSphereDrag {
     /// All laws, for sweeps in tests and reports.
-    pub const ALL: [DragLaw; 4] = [
-        DragLaw::Stokes,
-        DragLaw::DallaValle,
-        DragLaw::SchillerNaumann,
-        DragLaw::CliftGraceWeber,
+    pub const ALL: [SingleSphereDrag; 4] = [
+        SingleSphereDrag::Stokes,
+        SingleSphereDrag::DallaValle,
+        SingleSphereDrag::SchillerNaumann,
+        SingleSphereDrag::CliftGraceWeber,
     ];
 
     /// The drag coefficient at particle Reynolds number `reynolds` (> 0).
     pub fn drag_coefficient(self, reynolds: f64) -> Result<f64> {
         match self {
-            DragLaw::Stokes => stokes_drag_coefficient(reynolds),
-            DragLaw::DallaValle => dalla_valle_drag_coefficient(reynolds),
-            DragLaw::SchillerNaumann => schiller_naumann_drag_coefficient(reynolds),
-            DragLaw::CliftGraceWeber => clift_grace_weber_drag_coefficient(reynolds),
+            SingleSphereDrag::Stokes => stokes_drag_coefficient(reynolds),
+            SingleSphereDrag::DallaValle => dalla_valle_drag_coefficient(reynolds),
+            SingleSphereDrag::SchillerNaumann => schiller_naumann_drag_coefficient(reynolds),
+            SingleSphereDrag::CliftGraceWeber => clift_grace_weber_drag_coefficient(reynolds),
         }
     }
 
     /// The largest Reynolds number the law accepts (exclusive).
     pub fn max_reynolds(self) -> f64 {
         match self {
-            DragLaw::CliftGraceWeber => CLIFT_GRACE_WEBER_MAX_REYNOLDS,
+            SingleSphereDrag::CliftGraceWeber => CLIFT_GRACE_WEBER_MAX_REYNOLDS,
             _ => f64::INFINITY,
         }
     }
@@ -48,16 +50,16 @@ impl DragLaw {
     /// Short name used in reports and reference files.
     pub fn name(self) -> &'static str {
         match self {
-            DragLaw::Stokes => "Stokes",
-            DragLaw::DallaValle => "DallaValle",
-            DragLaw::SchillerNaumann => "SchillerNaumann_CFDEM",
-            DragLaw::CliftGraceWeber => "CliftGraceWeber",
+            SingleSphereDrag::Stokes => "Stokes",
+            SingleSphereDrag::DallaValle => "DallaValle",
+            SingleSphereDrag::SchillerNaumann => "SchillerNaumann_CFDEM",
+            SingleSphereDrag::CliftGraceWeber => "CliftGraceWeber",
         }
     }
 
-    /// Parse a name as written by [`DragLaw::name`] (case-insensitive).
+    /// Parse a name as written by [`SingleSphereDrag::name`] (case-insensitive).
     pub fn from_name(name: &str) -> Result<Self> {
-        DragLaw::ALL
+        SingleSphereDrag::ALL
             .into_iter()
             .find(|law| law.name().eq_ignore_ascii_case(name))
             .ok_or_else(|| {
@@ -163,7 +165,10 @@ mod tests {
         // As Re -> 0 the Schiller-Naumann and Clift-Grace-Weber laws tend to 24/Re.
         let re = 1e-6;
         let stokes = stokes_drag_coefficient(re).unwrap();
-        for law in [DragLaw::SchillerNaumann, DragLaw::CliftGraceWeber] {
+        for law in [
+            SingleSphereDrag::SchillerNaumann,
+            SingleSphereDrag::CliftGraceWeber,
+        ] {
             let cd = law.drag_coefficient(re).unwrap();
             assert!(
                 (cd / stokes - 1.0).abs() < 1e-3,
@@ -190,7 +195,7 @@ mod tests {
 
     #[test]
     fn refuses_non_positive_reynolds() {
-        for law in DragLaw::ALL {
+        for law in SingleSphereDrag::ALL {
             for re in [0.0, -1.0, f64::NAN, f64::INFINITY] {
                 let err = law.drag_coefficient(re).unwrap_err();
                 assert!(
@@ -204,9 +209,9 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for law in DragLaw::ALL {
-            assert_eq!(DragLaw::from_name(law.name()).unwrap(), law);
+        for law in SingleSphereDrag::ALL {
+            assert_eq!(SingleSphereDrag::from_name(law.name()).unwrap(), law);
         }
-        assert!(DragLaw::from_name("Newton").is_err());
+        assert!(SingleSphereDrag::from_name("Newton").is_err());
     }
 }

@@ -1,12 +1,13 @@
-//! Closed-form physics of the seed (Yamashiro 2021, chapters 1-2, 3.1, 5.1, 7): drag
-//! coefficients, terminal settling, hindered settling, wall and rough-fracture factors,
-//! time scales and dimensionless numbers. Every function is pure, takes SI units, names its
+//! Closed-form physics of the seed (Yamashiro 2021, chapters 1-2, 3.1, 5.1, 7): single-sphere
+//! drag coefficients ([`SingleSphereDrag`]), terminal settling, hindered settling, wall and
+//! rough-fracture factors, time scales, dimensionless numbers and sphere geometry. Every function is pure, takes SI units, names its
 //! equation, and refuses out-of-range input with [`crate::Error::InvalidInput`].
 //!
 //! [`reference`] loads the `#`-headed CSV files of `reference-data/` by column name.
 
 pub mod drag;
 pub mod fracture;
+pub mod geometry;
 pub mod hindered;
 pub mod numbers;
 pub mod reference;
@@ -17,13 +18,14 @@ pub mod walls;
 
 pub use drag::{
     clift_grace_weber_drag_coefficient, dalla_valle_drag_coefficient, drag_force,
-    schiller_naumann_drag_coefficient, stokes_drag_coefficient, DragLaw,
+    schiller_naumann_drag_coefficient, stokes_drag_coefficient, SingleSphereDrag,
 };
 pub use fracture::{
     hydraulic_aperture, jamming_diameter_to_aperture_ratio, novotny_slurry_settling_velocity,
     parallel_plate_max_velocity, parallel_plate_mean_velocity, rough_fracture_factor,
     rough_fracture_settling_velocity, travel_distance, FractureSettling, RoughFractureFactor,
 };
+pub use geometry::{sphere_volume, sphere_volume_from_diameter};
 pub use hindered::{
     gadde_factor, garside_al_dibouni_exponent_1977, garside_al_dibouni_exponent_seed,
     hindered_settling_factor, novotny_exponent, richardson_zaki_exponent,

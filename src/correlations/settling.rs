@@ -1,5 +1,5 @@
 //! Terminal settling velocity of a single sphere in an unbounded quiescent fluid,
-//! solved from seed eqs 1.1-1.3 with any [`DragLaw`] by bracketed root finding.
+//! solved from seed eqs 1.1-1.3 with any [`SingleSphereDrag`] by bracketed root finding.
 //!
 //! The force balance (rho_s - rho_f) g pi d^3/6 = C_D rho_f v_t^2 pi d^2/8 (seed eq 1.1)
 //! is written in the particle Reynolds number Re = rho_f v_t d/mu (seed eq 1.2) as
@@ -7,7 +7,7 @@
 //! `Re^2 C_D(Re)` increases with Re for every law here, so the root is unique; it is
 //! found in ln Re by Brent's method on an expanding bracket (no fixed-point iteration).
 
-use super::drag::DragLaw;
+use super::drag::SingleSphereDrag;
 use super::roots::brent;
 use crate::error::require_positive;
 use crate::{Error, Result};
@@ -120,7 +120,10 @@ pub fn stokes_terminal_velocity(sphere: &SettlingSphere) -> Result<f64> {
 }
 
 /// Solve seed eqs 1.1-1.3 for the terminal state of `sphere` with drag law `law`.
-pub fn terminal_settling(sphere: &SettlingSphere, law: DragLaw) -> Result<TerminalSettling> {
+pub fn terminal_settling(
+    sphere: &SettlingSphere,
+    law: SingleSphereDrag,
+) -> Result<TerminalSettling> {
     let target = 4.0 / 3.0 * sphere.archimedes_number()?;
     // Residual in x = ln Re, scaled to be O(1) at the root.
     let residual = |log_reynolds: f64| -> Result<f64> {
@@ -184,7 +187,7 @@ pub fn terminal_settling(sphere: &SettlingSphere, law: DragLaw) -> Result<Termin
 }
 
 /// Terminal settling speed v_t in m/s (see [`terminal_settling`]).
-pub fn terminal_velocity(sphere: &SettlingSphere, law: DragLaw) -> Result<f64> {
+pub fn terminal_velocity(sphere: &SettlingSphere, law: SingleSphereDrag) -> Result<f64> {
     terminal_settling(sphere, law).map(|t| t.velocity)
 }
 
@@ -199,7 +202,7 @@ mod tests {
     #[test]
     fn dalla_valle_issue_example() {
         // Issue 2: d = 0.5 mm, rho_s = 2600, rho_f = 1000, mu = 0.003 -> v_t = 0.04176 m/s, Re_p = 6.96.
-        let t = terminal_settling(&sand(), DragLaw::DallaValle).unwrap();
+        let t = terminal_settling(&sand(), SingleSphereDrag::DallaValle).unwrap();
         assert!((t.velocity / 0.04176 - 1.0).abs() < 1e-3, "{t:?}");
         assert!((t.reynolds / 6.96 - 1.0).abs() < 1e-3, "{t:?}");
         // The solution satisfies eq 1.1 with its own drag coefficient.
@@ -210,11 +213,14 @@ mod tests {
     #[test]
     fn stokes_law_reproduces_the_closed_form() {
         let sphere = SettlingSphere::new(5e-6, 2650.0, 1000.0, 1e-3);
-        let t = terminal_settling(&sphere, DragLaw::Stokes).unwrap();
+        let t = terminal_settling(&sphere, SingleSphereDrag::Stokes).unwrap();
         let closed = stokes_terminal_velocity(&sphere).unwrap();
         assert!((t.velocity / closed - 1.0).abs() < 1e-10);
         // Re_t ~ 1e-4: the finite-Re laws reduce to Stokes (Dalla Valle does not: 23.04/Re).
-        for law in [DragLaw::SchillerNaumann, DragLaw::CliftGraceWeber] {
+        for law in [
+            SingleSphereDrag::SchillerNaumann,
+            SingleSphereDrag::CliftGraceWeber,
+        ] {
             let v = terminal_velocity(&sphere, law).unwrap();
             assert!((v / closed - 1.0).abs() < 2e-3, "{law:?}: {v} vs {closed}");
         }
@@ -224,22 +230,22 @@ mod tests {
     fn refuses_bad_inputs() {
         let mut s = sand();
         s.particle_diameter = -1e-3;
-        let err = terminal_velocity(&s, DragLaw::DallaValle).unwrap_err();
+        let err = terminal_velocity(&s, SingleSphereDrag::DallaValle).unwrap_err();
         assert!(err.to_string().contains("particle_diameter"), "{err}");
         let mut s = sand();
         s.particle_density = 900.0;
-        let err = terminal_velocity(&s, DragLaw::DallaValle).unwrap_err();
+        let err = terminal_velocity(&s, SingleSphereDrag::DallaValle).unwrap_err();
         assert!(err.to_string().contains("particle_density"), "{err}");
         let mut s = sand();
         s.fluid_viscosity = 0.0;
-        assert!(terminal_velocity(&s, DragLaw::DallaValle).is_err());
+        assert!(terminal_velocity(&s, SingleSphereDrag::DallaValle).is_err());
     }
 
     #[test]
     fn clift_grace_weber_out_of_range_is_an_error_not_nan() {
         // A 0.5 m steel ball in air has Re_t far beyond 3.38e5.
         let ball = SettlingSphere::new(0.5, 7800.0, 1.2, 1.8e-5);
-        let err = terminal_velocity(&ball, DragLaw::CliftGraceWeber).unwrap_err();
+        let err = terminal_velocity(&ball, SingleSphereDrag::CliftGraceWeber).unwrap_err();
         assert!(
             err.to_string().contains("particle_reynolds_number"),
             "{err}"

@@ -3,7 +3,7 @@
 
 use super::build::build_dem;
 use super::schema::{Coupling, FluidBoundary, Scene, TimeStep, Wall};
-use crate::correlations::{self, DragLaw, SettlingSphere};
+use crate::correlations::{self, SettlingSphere, SingleSphereDrag};
 use crate::Result;
 use std::fmt::Write as _;
 
@@ -125,7 +125,7 @@ pub fn terminal(
     if sphere.particle_density <= sphere.fluid_density {
         return Err("particles not denser than the fluid".into());
     }
-    correlations::terminal_settling(sphere, DragLaw::DallaValle)
+    correlations::terminal_settling(sphere, SingleSphereDrag::DallaValle)
         .map_err(|e| format!("no terminal settling: {e}"))
 }
 

@@ -8,12 +8,11 @@
 //! wall-cell pressure gradient and the destroyed-particle void fraction). The resolved coupling's step and its restart state
 //! are at the end.
 
-use super::schema::{self, Coupling, IbForcing, Scene};
+use super::schema::{self, Coupling, Scene};
 use crate::coupling::resolved::with_dem::step_with_dem;
-use crate::coupling::resolved::{ForcingScheme, IbCoupling, RigidMotion};
+use crate::coupling::resolved::{IbCoupling, RigidMotion};
 use crate::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, DragLaw, UnresolvedCoupling,
-    VelocitySampling, VoidFractionScheme,
+    CoupledSimulation, CouplingModel, CouplingSettings, UnresolvedCoupling, VelocitySampling,
 };
 use crate::dem::DemSystem;
 use crate::fluid::{FluidSolver, VolumeAveraging};
@@ -36,16 +35,8 @@ pub fn unresolved_settings(scene: &Scene) -> Option<CouplingSettings> {
             schema::CouplingModel::A => CouplingModel::ModelA,
             schema::CouplingModel::B => CouplingModel::ModelB,
         },
-        drag: match drag {
-            schema::DragLaw::Difelice => DragLaw::DiFelice,
-            schema::DragLaw::Kochhill => DragLaw::KochHill,
-            schema::DragLaw::Beetstra => DragLaw::Beetstra,
-        },
-        scheme: match void_fraction {
-            schema::VoidFractionScheme::Centre => VoidFractionScheme::Centre,
-            schema::VoidFractionScheme::Divided => VoidFractionScheme::Divided,
-            schema::VoidFractionScheme::Smoothed => VoidFractionScheme::smoothed(),
-        },
+        drag: *drag,
+        scheme: *void_fraction,
         dem_steps_per_cfd_step: *interval,
         velocity_sampling: match velocity_sampling {
             schema::VelocitySampling::Kernel => VelocitySampling::Kernel,
@@ -123,11 +114,7 @@ pub fn couple_resolved(
     let mut ib = IbCoupling::new(fluid);
     ib.gravity = scene.gravity;
     if let Coupling::Resolved { forcing, .. } = scene.coupling {
-        ib.forcing = match forcing {
-            IbForcing::VolumeFraction => ForcingScheme::VolumeFraction,
-            IbForcing::Linear => ForcingScheme::Interpolated,
-            IbForcing::Quadratic => ForcingScheme::QuadraticInterpolated,
-        };
+        ib.forcing = forcing;
     }
     if !restored {
         dem.check_time_step()?;

@@ -4,6 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::coupling::resolved::ForcingScheme;
+pub use crate::coupling::unresolved::{SuspensionDragLaw, VoidFractionScheme};
+
 fn default_gravity() -> [f64; 3] {
     [0.0, 0.0, -9.81]
 }
@@ -261,7 +264,9 @@ pub enum Coupling {
     /// Volume-averaged CFD-DEM (cells larger than particles).
     Unresolved {
         model: CouplingModel,
-        drag: DragLaw,
+        /// The suspension drag law by name (`difelice`, `kochhill`, `beetstra`).
+        drag: SuspensionDragLaw,
+        /// The void-fraction scheme by name (`centre`, `divided`, `smoothed`).
         void_fraction: VoidFractionScheme,
         /// DEM steps per CFD step (seed: 100).
         #[serde(default = "default_interval")]
@@ -274,49 +279,17 @@ pub enum Coupling {
     Resolved {
         #[serde(default = "default_interval")]
         interval: usize,
-        /// How the rigid-body velocity is imposed (default `quadratic`).
+        /// How the rigid-body velocity is imposed: `quadratic` (the default), `linear` or
+        /// `volume-fraction` (see [`ForcingScheme`] for what each measured).
         #[serde(default)]
-        forcing: IbForcing,
+        forcing: ForcingScheme,
     },
-}
-
-/// The immersed-boundary imposition (`coupling.forcing`; see
-/// `crate::coupling::resolved::ForcingScheme` for what each measured).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum IbForcing {
-    /// The seed's covered-volume-fraction blend (Hager 2014).
-    VolumeFraction,
-    /// Linear interpolated direct forcing on the covered faces (Fadlun et al. 2000): less
-    /// drag error for a FIXED sphere at Re_p >= 10 on 8-10 cells per diameter, but 1-13 %
-    /// high and position dependent in creeping flow.
-    Linear,
-    /// Quadratic interpolated forcing on every first-layer face (the default): within 2.5 %
-    /// in creeping flow wherever the sphere sits in a cell.
-    #[default]
-    Quadratic,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum CouplingModel {
     A,
     B,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum DragLaw {
-    Difelice,
-    Kochhill,
-    Beetstra,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum VoidFractionScheme {
-    Centre,
-    Divided,
-    Smoothed,
 }
 
 /// How the drag samples the fluid: `kernel` (the void-fraction scheme's weights, CFDEM) or

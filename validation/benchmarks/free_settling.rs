@@ -42,7 +42,7 @@
 //! 2026-12-15 (35 min). The table above is the linear forcing's; at 8 cells/d in a periodic
 //! 8 d x 8 d x 12 d box the two give -4.04 % (linear) and -4.20 % (quadratic).
 
-use crate::correlations::{terminal_velocity, DragLaw, SettlingSphere};
+use crate::correlations::{terminal_velocity, SettlingSphere, SingleSphereDrag};
 use crate::coupling::resolved::{step_free_spheres, FreeSphere, FreeSphereBuffers, IbCoupling};
 use crate::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
 use crate::Result;
@@ -100,7 +100,7 @@ pub struct FreeSettlingRun {
 /// Terminal velocity of the Clift-Grace-Weber drag at the Done-when properties [m/s].
 pub fn reference_velocity() -> Result<f64> {
     let sphere = SettlingSphere::new(DIAMETER, PARTICLE_DENSITY, FLUID_DENSITY, VISCOSITY);
-    terminal_velocity(&sphere, DragLaw::CliftGraceWeber)
+    terminal_velocity(&sphere, SingleSphereDrag::CliftGraceWeber)
 }
 
 /// Settle one free sphere from rest; `progress(fraction, speed [m/s])` is called every 1/20

@@ -6,7 +6,7 @@
 
 use super::unresolved_scene as scene;
 use crate::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, DragLaw, VelocitySampling,
+    CoupledSimulation, CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling,
     VoidFractionScheme,
 };
 use crate::dem::{Boundary, Domain, ParticleInit};
@@ -256,7 +256,7 @@ pub fn build(
     )?;
     let settings = CouplingSettings {
         model,
-        drag: DragLaw::DiFelice,
+        drag: SuspensionDragLaw::DiFelice,
         scheme: VoidFractionScheme::Divided,
         dem_steps_per_cfd_step: controls.dem_steps_per_cfd_step,
         velocity_sampling: VelocitySampling::Kernel,
@@ -342,8 +342,10 @@ fn single_particle() -> Result<(f64, f64)> {
         fluid_viscosity: scene::FLUID_VISCOSITY,
         gravity: scene::GRAVITY,
     };
-    let v_t =
-        crate::correlations::terminal_velocity(&sphere, crate::correlations::DragLaw::DallaValle)?;
+    let v_t = crate::correlations::terminal_velocity(
+        &sphere,
+        crate::correlations::SingleSphereDrag::DallaValle,
+    )?;
     let re = scene::FLUID_DENSITY * v_t * scene::PARTICLE_DIAMETER / scene::FLUID_VISCOSITY;
     Ok((v_t, re))
 }

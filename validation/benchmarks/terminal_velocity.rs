@@ -5,7 +5,7 @@
 
 use super::unresolved_scene as scene;
 use crate::coupling::unresolved::{
-    CouplingModel, CouplingSettings, DragLaw, VelocitySampling, VoidFractionScheme,
+    CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling, VoidFractionScheme,
 };
 use crate::validation::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
@@ -130,14 +130,17 @@ pub fn reference_terminal_velocity() -> Result<f64> {
         fluid_viscosity: scene::FLUID_VISCOSITY,
         gravity: scene::GRAVITY,
     };
-    crate::correlations::terminal_velocity(&sphere, crate::correlations::DragLaw::DallaValle)
+    crate::correlations::terminal_velocity(
+        &sphere,
+        crate::correlations::SingleSphereDrag::DallaValle,
+    )
 }
 
 /// One case of the matrix: coupling model, drag law, void-fraction scheme.
 #[derive(Debug, Clone, Copy)]
 struct Case {
     model: CouplingModel,
-    drag: DragLaw,
+    drag: SuspensionDragLaw,
     scheme: VoidFractionScheme,
     /// Divided scheme only: sample the drag's fluid velocity and void fraction with the
     /// kernel's own 29-point weights, as CFDEM does (`-uncorrected`, reported only),
@@ -146,7 +149,7 @@ struct Case {
 }
 
 impl Case {
-    fn new(model: CouplingModel, drag: DragLaw, scheme: VoidFractionScheme) -> Self {
+    fn new(model: CouplingModel, drag: SuspensionDragLaw, scheme: VoidFractionScheme) -> Self {
         Self {
             model,
             drag,
@@ -176,7 +179,7 @@ impl Case {
 
     /// The bar for this case at `x_over_d` (percent), or None (reported only).
     fn tolerance_pct(&self, x_over_d: f64) -> Option<f64> {
-        if self.drag != DragLaw::DiFelice || self.uncorrected {
+        if self.drag != SuspensionDragLaw::DiFelice || self.uncorrected {
             return None;
         }
         match self.scheme {
@@ -202,7 +205,7 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
     match tier {
         Tier::Full => {
             for model in MODELS {
-                for drag in [DragLaw::DiFelice, DragLaw::KochHill] {
+                for drag in [SuspensionDragLaw::DiFelice, SuspensionDragLaw::KochHill] {
                     for scheme in schemes {
                         out.push(Case::new(model, drag, scheme));
                     }
@@ -210,7 +213,11 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
                 // the divided scheme as CFDEM samples it, for comparison
                 out.push(Case {
                     uncorrected: true,
-                    ..Case::new(model, DragLaw::DiFelice, VoidFractionScheme::Divided)
+                    ..Case::new(
+                        model,
+                        SuspensionDragLaw::DiFelice,
+                        VoidFractionScheme::Divided,
+                    )
                 });
             }
         }
@@ -220,7 +227,7 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
                 // the gated cases: Di Felice, smoothed everywhere, divided from 1.67 up
                 let gated: &[VoidFractionScheme] = if fine { &schemes[2..] } else { &schemes[1..] };
                 for &scheme in gated {
-                    out.push(Case::new(model, DragLaw::DiFelice, scheme));
+                    out.push(Case::new(model, SuspensionDragLaw::DiFelice, scheme));
                 }
             }
             // reported for context: centre at x/d = 1 (the seed's oscillation), the
@@ -229,7 +236,7 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
             if fine {
                 out.push(Case::new(
                     CouplingModel::ModelA,
-                    DragLaw::DiFelice,
+                    SuspensionDragLaw::DiFelice,
                     VoidFractionScheme::Centre,
                 ));
             } else {
@@ -237,7 +244,7 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
                     uncorrected: true,
                     ..Case::new(
                         CouplingModel::ModelA,
-                        DragLaw::DiFelice,
+                        SuspensionDragLaw::DiFelice,
                         VoidFractionScheme::Divided,
                     )
                 });
@@ -246,7 +253,7 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
                 for model in MODELS {
                     out.push(Case::new(
                         model,
-                        DragLaw::KochHill,
+                        SuspensionDragLaw::KochHill,
                         VoidFractionScheme::Divided,
                     ));
                 }
@@ -342,7 +349,7 @@ impl Benchmark for TerminalVelocity {
             out.measurements.push(row.with_wall_s(wall));
             // stability: gated for the smoothed scheme at x/d = 1.0 (the seed's oscillating mesh)
             let stability_gated = x_over_d < 1.5
-                && case.drag == DragLaw::DiFelice
+                && case.drag == SuspensionDragLaw::DiFelice
                 && matches!(case.scheme, VoidFractionScheme::Smoothed { .. });
             let std_tol = if stability_gated {
                 STABILITY_TOLERANCE_PCT / 100.0

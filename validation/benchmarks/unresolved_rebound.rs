@@ -6,7 +6,7 @@
 
 use super::unresolved_scene as scene;
 use crate::coupling::unresolved::{
-    CouplingModel, CouplingSettings, DragLaw, VelocitySampling, VoidFractionScheme,
+    CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling, VoidFractionScheme,
 };
 use crate::validation::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
@@ -59,7 +59,7 @@ pub fn drop(
     let side = n as f64 * h;
     let settings = CouplingSettings {
         model: CouplingModel::ModelA,
-        drag: DragLaw::DiFelice,
+        drag: SuspensionDragLaw::DiFelice,
         scheme: VoidFractionScheme::Divided,
         dem_steps_per_cfd_step: interval,
         velocity_sampling: VelocitySampling::Kernel,

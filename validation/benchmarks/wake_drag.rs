@@ -24,7 +24,7 @@
 //! 0.5042 (+5.12 %).
 
 use super::ib_drag_verification::Lateral;
-use crate::correlations::DragLaw;
+use crate::correlations::SingleSphereDrag;
 use crate::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
 use crate::fluid::{Boundaries, FaceBc, FluidSolver, Grid, InletProfile, ViscousScheme};
 use crate::validation::{
@@ -203,8 +203,12 @@ impl Benchmark for WakeDrag {
             start.elapsed().as_secs_f64()
         ));
         // Seed eqs 1.2-1.4: the single-particle drag from Dalla Valle's C_D.
-        let dalla_valle =
-            DragLaw::DallaValle.drag_coefficient(REYNOLDS)? * 0.5 * DENSITY * speed * speed * area;
+        let dalla_valle = SingleSphereDrag::DallaValle.drag_coefficient(REYNOLDS)?
+            * 0.5
+            * DENSITY
+            * speed
+            * speed
+            * area;
         let gated = (cells - 8.0).abs() < 1e-9;
         for (k, &(spacing, reference)) in spacings.iter().enumerate() {
             let case = format!("L/d={spacing}");

@@ -52,7 +52,7 @@
 //!   eqs 2.5-2.6) for context (Tachibana & Kitasho 1976 not available).
 
 use crate::correlations::{
-    faxen_midplane_factor, novotny_wall_factor, terminal_velocity, DragLaw, SettlingSphere,
+    faxen_midplane_factor, novotny_wall_factor, terminal_velocity, SettlingSphere, SingleSphereDrag,
 };
 use crate::coupling::resolved::{
     run_to_steady, step_free_spheres, ForcingScheme, FreeSphere, FreeSphereBuffers, IbCoupling,
@@ -428,7 +428,7 @@ impl Benchmark for WallSettling {
         }
         if tier == Tier::Full {
             let sphere = SettlingSphere::new(DIAMETER, 2600.0, 1000.0, 0.003);
-            let v_t = terminal_velocity(&sphere, DragLaw::CliftGraceWeber)?;
+            let v_t = terminal_velocity(&sphere, SingleSphereDrag::CliftGraceWeber)?;
             for r in [0.1, 0.3, 0.5, 0.7, 0.9] {
                 let case = format!("re7 d/a={r}");
                 progress.update(&case, 0.5);

@@ -25,6 +25,7 @@ use super::forces::{
 use super::forcing::{
     impose_interpolated, impose_rigid_velocity, MomentumExchange, RigidMotion, WallProfile,
 };
+use crate::coupling::named::{serde_by_name, ByName};
 use crate::fluid::{FluidSolver, StepReport};
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -70,6 +71,30 @@ pub enum ForcingScheme {
     #[default]
     QuadraticInterpolated,
 }
+
+impl ByName for ForcingScheme {
+    const NAMES: &'static [&'static str] = &["volume-fraction", "linear", "quadratic"];
+
+    fn name(&self) -> &'static str {
+        match self {
+            ForcingScheme::VolumeFraction => "volume-fraction",
+            ForcingScheme::Interpolated => "linear",
+            ForcingScheme::QuadraticInterpolated => "quadratic",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        [
+            ForcingScheme::VolumeFraction,
+            ForcingScheme::Interpolated,
+            ForcingScheme::QuadraticInterpolated,
+        ]
+        .into_iter()
+        .find(|scheme| scheme.name() == name)
+    }
+}
+
+serde_by_name!(ForcingScheme);
 
 impl ForcingScheme {
     /// The profile of an interpolated forcing (None: the volume-fraction blend).

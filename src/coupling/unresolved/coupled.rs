@@ -14,7 +14,7 @@
 
 use super::forces::{particle_force, CouplingModel, FluidAtParticle, FluidProperties};
 use super::kernel::{CouplingDomain, ParticleStencils, VoidFractionScheme};
-use super::DragLaw;
+use super::SuspensionDragLaw;
 use crate::{Error, Result};
 use std::time::Instant;
 
@@ -122,7 +122,7 @@ impl VelocitySampling {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CouplingSettings {
     pub model: CouplingModel,
-    pub drag: DragLaw,
+    pub drag: SuspensionDragLaw,
     pub scheme: VoidFractionScheme,
     /// DEM steps per CFD step (seed: 100).
     pub dem_steps_per_cfd_step: usize,
@@ -137,7 +137,7 @@ impl CouplingSettings {
     pub fn seed_default() -> Self {
         Self {
             model: CouplingModel::ModelA,
-            drag: DragLaw::DiFelice,
+            drag: SuspensionDragLaw::DiFelice,
             scheme: VoidFractionScheme::Divided,
             dem_steps_per_cfd_step: 100,
             velocity_sampling: VelocitySampling::Kernel,

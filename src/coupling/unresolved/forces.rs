@@ -4,7 +4,7 @@
 //! in Model A through the pressure-gradient force -V_p grad p (the fluid's
 //! hydrostatic gradient is rho_f g), in Model B explicitly as -rho_f V_p g.
 
-use super::drag::DragLaw;
+use super::drag::SuspensionDragLaw;
 use super::kernel::sphere_volume;
 use serde::{Deserialize, Serialize};
 
@@ -72,7 +72,7 @@ pub struct ParticleForce {
 /// The fluid force on a sphere of radius `radius` moving at `velocity`.
 pub fn particle_force(
     model: CouplingModel,
-    law: DragLaw,
+    law: SuspensionDragLaw,
     fluid: &FluidProperties,
     radius: f64,
     velocity: [f64; 3],
@@ -120,12 +120,8 @@ pub fn particle_force(
 }
 
 /// alpha_f as the drag law clamps it (CFDEM), used for Model B's 1/alpha_f.
-pub fn clamped_void_fraction(law: DragLaw, void_fraction: f64) -> f64 {
-    let lo = match law {
-        DragLaw::DiFelice => super::drag::DIFELICE_MIN_VOID_FRACTION,
-        DragLaw::KochHill | DragLaw::Beetstra => super::drag::KOCHHILL_MIN_VOID_FRACTION,
-    };
-    void_fraction.clamp(lo, 1.0)
+pub fn clamped_void_fraction(law: SuspensionDragLaw, void_fraction: f64) -> f64 {
+    void_fraction.clamp(law.min_void_fraction(), 1.0)
 }
 
 /// Model A's implicit reaction on the fluid per cell [N/m^3]: eq 3.18 writes
@@ -168,7 +164,11 @@ mod tests {
             void_fraction: 1.0,
         };
         for model in [CouplingModel::ModelA, CouplingModel::ModelB] {
-            for law in [DragLaw::DiFelice, DragLaw::KochHill, DragLaw::Beetstra] {
+            for law in [
+                SuspensionDragLaw::DiFelice,
+                SuspensionDragLaw::KochHill,
+                SuspensionDragLaw::Beetstra,
+            ] {
                 let f = particle_force(model, law, &FLUID, r, [0.0; 3], &at);
                 let buoyancy = FLUID.density * v * 9.81;
                 assert!(
@@ -194,7 +194,7 @@ mod tests {
         };
         let a = particle_force(
             CouplingModel::ModelA,
-            DragLaw::DiFelice,
+            SuspensionDragLaw::DiFelice,
             &no_g,
             r,
             [0.0; 3],
@@ -202,7 +202,7 @@ mod tests {
         );
         let b = particle_force(
             CouplingModel::ModelB,
-            DragLaw::DiFelice,
+            SuspensionDragLaw::DiFelice,
             &no_g,
             r,
             [0.0; 3],
@@ -227,7 +227,7 @@ mod tests {
         };
         let f = particle_force(
             CouplingModel::ModelA,
-            DragLaw::DiFelice,
+            SuspensionDragLaw::DiFelice,
             &FLUID,
             r,
             [0.0; 3],

@@ -8,12 +8,13 @@
 //! particle volume to round-off; periodic axes wrap, and on a non-periodic axis
 //! weight that would fall outside the grid stays inside (see each scheme).
 
+use crate::coupling::named::{serde_by_name, ByName};
 use crate::fluid::Grid;
 use crate::{Error, Result};
 
 /// How a particle's volume is spread over the fluid cells (seed section 3.1.3,
 /// CFDEMcoupling's `voidFractionModel`s).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum VoidFractionScheme {
     /// The whole particle volume goes to the cell holding its centre
     /// (CFDEM `centre`). A centre outside a non-periodic side is counted in the
@@ -64,6 +65,27 @@ impl VoidFractionScheme {
         Ok(())
     }
 }
+
+impl ByName for VoidFractionScheme {
+    const NAMES: &'static [&'static str] = &["centre", "divided", "smoothed"];
+
+    fn name(&self) -> &'static str {
+        self.label()
+    }
+
+    /// `smoothed` with the default width.
+    fn from_name(name: &str) -> Option<Self> {
+        [
+            VoidFractionScheme::Centre,
+            VoidFractionScheme::Divided,
+            VoidFractionScheme::smoothed(),
+        ]
+        .into_iter()
+        .find(|scheme| scheme.label() == name)
+    }
+}
+
+serde_by_name!(VoidFractionScheme);
 
 /// Default Gaussian standard deviation of the smoothed scheme, in particle diameters.
 /// Chosen wide enough that a particle's own smoothed force barely moves the fluid it

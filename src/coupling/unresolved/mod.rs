@@ -4,7 +4,7 @@
 //! - [`kernel`]: void fraction alpha_f per cell (centre, divided, smoothed schemes),
 //!   interpolation of cell fields to particles and distribution of particle forces
 //!   back to the cells with the same weights (action = reaction).
-//! - [`drag`]: Di Felice, Koch-Hill and Beetstra drag laws.
+//! - [`drag`]: the suspension drag laws (Di Felice, Koch-Hill, Beetstra), one file each.
 //! - [`forces`]: the Model A and Model B interaction forces.
 
 // Component loops `for d in 0..3` over [f64; 3] vectors read as the physics does.
@@ -19,7 +19,7 @@ pub mod simulation;
 pub use coupled::{
     CouplingSettings, FluidPhase, ParticlePhase, StageTimes, UnresolvedCoupling, VelocitySampling,
 };
-pub use drag::DragLaw;
+pub use drag::{SuspensionDrag, SuspensionDragLaw};
 pub use forces::{particle_force, CouplingModel, FluidAtParticle, FluidProperties, ParticleForce};
 pub use kernel::{sphere_volume, trilinear, CouplingDomain, ParticleStencils, VoidFractionScheme};
 pub use simulation::CoupledSimulation;
