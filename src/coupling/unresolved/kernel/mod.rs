@@ -1,45 +1,71 @@
-//! Particle-to-cell kernels: which cells a particle's volume (and force) goes to,
-//! with which weights. One [`ParticleStencils`] built per coupling step serves the
-//! void fraction, the interpolation of cell fields to the particle and the
-//! distribution of the particle force back to the cells, so the three use the
-//! same weights (action = reaction, seed section 3.1.3, eqs 3.22-3.23).
+//! Particle-to-cell kernels (void-fraction schemes): which cells a particle's volume (and
+//! force) goes to, with which weights. One [`ParticleStencils`] built per coupling step
+//! serves the void fraction, the interpolation of cell fields to the particle and the
+//! distribution of the particle force back to the cells, so the three use the same weights
+//! (action = reaction, seed section 3.1.3, eqs 3.22-3.23).
 //!
-//! Every particle's weights sum to one, so each scheme conserves the total
-//! particle volume to round-off; periodic axes wrap, and on a non-periodic axis
-//! weight that would fall outside the grid stays inside (see each scheme).
+//! Every particle's weights sum to one, so each scheme conserves the total particle volume
+//! to round-off; periodic axes wrap, and on a non-periodic axis weight that would fall
+//! outside the grid stays inside (see each scheme).
+//!
+//! The schemes are one file each ([`centre`], [`divided`], [`smoothed`]), each implementing
+//! [`VoidFractionKernel`]; [`VoidFractionScheme`] is their one list (what a scene names in
+//! `coupling.void_fraction`, and the one `match` in [`ParticleStencils::build`] that picks
+//! the scheme's kernel before the particle loop, so the loop is static). To add a scheme:
+//! copy `centre.rs`, implement [`VoidFractionKernel`], declare the module below and add the
+//! variant with its name and its arm in `build`, all in this file.
+
+pub mod centre;
+pub mod divided;
+pub mod smoothed;
+
+pub use centre::Centre;
+pub use divided::Divided;
+pub use smoothed::{Smoothed, DEFAULT_SMOOTHING_WIDTH_PER_DIAMETER};
 
 use crate::coupling::named::{serde_by_name, ByName};
 use crate::fluid::Grid;
 use crate::{Error, Result};
 
 /// How a particle's volume is spread over the fluid cells (seed section 3.1.3,
-/// CFDEMcoupling's `voidFractionModel`s).
+/// CFDEMcoupling's `voidFractionModel`s): the list of the schemes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum VoidFractionScheme {
-    /// The whole particle volume goes to the cell holding its centre
-    /// (CFDEM `centre`). A centre outside a non-periodic side is counted in the
-    /// nearest edge cell.
+    /// The whole particle volume in the cell of its centre ([`Centre`], `centre`).
     Centre,
-    /// The volume is split over 29 satellite points of equal volume, laid out as
-    /// in CFDEM's `divided` model (one centre point and two shells of 14 points:
-    /// the 6 axis and 8 cube-diagonal directions). Deviation from CFDEM: the shell
-    /// radii are the volume medians of the three equal-volume regions
-    /// (R (8/29)^(1/3) and R (22/29)^(1/3)); CFDEM's exact offsets were not checked.
-    /// A satellite outside a non-periodic side counts in the cell of the centre.
+    /// 29 satellite points of equal volume ([`Divided`], `divided`).
     Divided,
-    /// A Gaussian of standard deviation `width_per_diameter * d`, integrated exactly
-    /// over each cell (separable, per axis), truncated at 3 standard deviations
-    /// with the truncation limits entering each cell continuously, and renormalised
-    /// per axis (so weight that would leave a non-periodic side is kept inside).
-    /// Unlike CFDEM's diffusion smoothing (a filter applied to the cell field after
-    /// the centre/divided scheme), the kernel is applied per particle, so its
-    /// weights are also the interpolation and distribution weights.
+    /// A cell-integrated Gaussian of standard deviation `width_per_diameter * d`
+    /// ([`Smoothed`], `smoothed`).
     Smoothed { width_per_diameter: f64 },
 }
 
+/// A void-fraction scheme: the cell weights of one particle.
+pub trait VoidFractionKernel {
+    /// Append the (cell, weight) entries of a particle of radius `r` [m] at `x` [m] to the
+    /// current row of `stencils` (weights summing to one). `centre_cell` is the cell of the
+    /// centre, clamped to the edge cell on a non-periodic side.
+    fn push_weights(
+        &self,
+        stencils: &mut ParticleStencils,
+        domain: &CouplingDomain,
+        x: [f64; 3],
+        r: f64,
+        centre_cell: usize,
+    );
+}
+
 impl VoidFractionScheme {
-    /// The smoothed scheme with the default width (one particle diameter).
-    pub fn smoothed() -> Self {
+    /// Every scheme (the smoothed one with its default width), in list order.
+    pub const ALL: [VoidFractionScheme; 3] = [
+        VoidFractionScheme::Centre,
+        VoidFractionScheme::Divided,
+        VoidFractionScheme::smoothed(),
+    ];
+
+    /// The smoothed scheme with the default width
+    /// ([`DEFAULT_SMOOTHING_WIDTH_PER_DIAMETER`] particle diameters).
+    pub const fn smoothed() -> Self {
         VoidFractionScheme::Smoothed {
             width_per_diameter: DEFAULT_SMOOTHING_WIDTH_PER_DIAMETER,
         }
@@ -56,11 +82,8 @@ impl VoidFractionScheme {
 
     /// Refuse a non-positive or non-finite smoothing width.
     pub fn validate(&self) -> Result<()> {
-        if let VoidFractionScheme::Smoothed { width_per_diameter } = self {
-            crate::error::require_positive(
-                "void_fraction.smoothed.width_per_diameter",
-                *width_per_diameter,
-            )?;
+        if let VoidFractionScheme::Smoothed { width_per_diameter } = *self {
+            Smoothed { width_per_diameter }.validate()?;
         }
         Ok(())
     }
@@ -75,28 +98,13 @@ impl ByName for VoidFractionScheme {
 
     /// `smoothed` with the default width.
     fn from_name(name: &str) -> Option<Self> {
-        [
-            VoidFractionScheme::Centre,
-            VoidFractionScheme::Divided,
-            VoidFractionScheme::smoothed(),
-        ]
-        .into_iter()
-        .find(|scheme| scheme.label() == name)
+        VoidFractionScheme::ALL
+            .into_iter()
+            .find(|scheme| scheme.label() == name)
     }
 }
 
 serde_by_name!(VoidFractionScheme);
-
-/// Default Gaussian standard deviation of the smoothed scheme, in particle diameters.
-/// Chosen wide enough that a particle's own smoothed force barely moves the fluid it
-/// samples: with sigma = 3 d the `terminal-velocity` benchmark's single particle stays
-/// within 1 % of eqs 1.1-1.3 at x/d = 1.0-1.67, where sigma = d gives about 4-5 % (its
-/// self-induced velocity). A numerical choice, documented in that benchmark's notes; also
-/// the default width of the filtered drag sampling (`VelocitySampling::smoothed`).
-pub const DEFAULT_SMOOTHING_WIDTH_PER_DIAMETER: f64 = 3.0;
-
-/// Gaussian truncation of the smoothed scheme, in standard deviations.
-const SMOOTHING_CUTOFF_SIGMAS: f64 = 3.0;
 
 /// The grid a coupling works on and which of its axes are periodic.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,38 +124,6 @@ impl CouplingDomain {
     }
 }
 
-/// Satellite points of the divided scheme as offsets in units of the radius.
-fn divided_offsets() -> [[f64; 3]; 29] {
-    let s = 1.0 / 3f64.sqrt();
-    let directions: [[f64; 3]; 14] = [
-        [1.0, 0.0, 0.0],
-        [-1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.0, -1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [0.0, 0.0, -1.0],
-        [s, s, s],
-        [s, s, -s],
-        [s, -s, s],
-        [s, -s, -s],
-        [-s, s, s],
-        [-s, s, -s],
-        [-s, -s, s],
-        [-s, -s, -s],
-    ];
-    // Volume-median radii of the shells (8/29)^(1/3) and (22/29)^(1/3), see [`VoidFractionScheme::Divided`].
-    let inner = (8.0f64 / 29.0).cbrt();
-    let outer = (22.0f64 / 29.0).cbrt();
-    let mut out = [[0.0; 3]; 29];
-    for (k, dir) in directions.iter().enumerate() {
-        for d in 0..3 {
-            out[1 + k][d] = inner * dir[d];
-            out[15 + k][d] = outer * dir[d];
-        }
-    }
-    out
-}
-
 /// Map a cell coordinate `i` on an axis of `n` cells to a cell index: wrap when
 /// periodic, `None` outside a non-periodic axis.
 #[inline]
@@ -160,12 +136,6 @@ fn wrap_axis(i: i64, n: usize, periodic: bool) -> Option<usize> {
     } else {
         None
     }
-}
-
-/// Standard normal cumulative distribution.
-#[inline]
-fn normal_cdf(x: f64) -> f64 {
-    0.5 * libm::erfc(-x / std::f64::consts::SQRT_2)
 }
 
 /// Per-particle cell weights (compressed rows: particle p owns entries
@@ -208,6 +178,25 @@ impl ParticleStencils {
         radii: &[f64],
     ) -> Result<()> {
         scheme.validate()?;
+        match *scheme {
+            VoidFractionScheme::Centre => self.build_with(&Centre, domain, positions, radii),
+            VoidFractionScheme::Divided => {
+                self.build_with(&Divided::new(), domain, positions, radii)
+            }
+            VoidFractionScheme::Smoothed { width_per_diameter } => {
+                self.build_with(&Smoothed { width_per_diameter }, domain, positions, radii)
+            }
+        }
+    }
+
+    /// [`Self::build`] with one scheme's kernel (monomorphised: no dispatch per particle).
+    fn build_with<K: VoidFractionKernel>(
+        &mut self,
+        kernel: &K,
+        domain: &CouplingDomain,
+        positions: &[[f64; 3]],
+        radii: &[f64],
+    ) -> Result<()> {
         if positions.len() != radii.len() {
             return Err(Error::invalid(
                 "particles.radius (length)",
@@ -219,7 +208,6 @@ impl ParticleStencils {
         self.cell.clear();
         self.weight.clear();
         self.start.push(0);
-        let offsets = divided_offsets();
         for (p, (x, &r)) in positions.iter().zip(radii).enumerate() {
             if x.iter().any(|c| !c.is_finite()) {
                 return Err(Error::Fault(format!(
@@ -234,32 +222,7 @@ impl ParticleStencils {
                 ));
             }
             let centre_cell = self.point_cell_clamped(domain, *x);
-            match scheme {
-                VoidFractionScheme::Centre => {
-                    self.cell.push(centre_cell);
-                    self.weight.push(1.0);
-                }
-                VoidFractionScheme::Divided => {
-                    let w = 1.0 / offsets.len() as f64;
-                    let first = self.cell.len();
-                    for off in &offsets {
-                        let point = [x[0] + r * off[0], x[1] + r * off[1], x[2] + r * off[2]];
-                        let c = self.point_cell(domain, point).unwrap_or(centre_cell);
-                        // merge satellites that share a cell (fewer entries to interpolate over)
-                        match self.cell[first..].iter().position(|&e| e == c) {
-                            Some(k) => self.weight[first + k] += w,
-                            None => {
-                                self.cell.push(c);
-                                self.weight.push(w);
-                            }
-                        }
-                    }
-                }
-                VoidFractionScheme::Smoothed { width_per_diameter } => {
-                    let sigma = width_per_diameter * 2.0 * r;
-                    self.push_gaussian(domain, *x, sigma);
-                }
-            }
+            kernel.push_weights(self, domain, *x, r, centre_cell);
             self.start.push(self.cell.len());
         }
         Ok(())
@@ -289,52 +252,6 @@ impl ParticleStencils {
                 wrap_axis(s, n[d], domain.periodic[d]).unwrap_or(if s < 0 { 0 } else { n[d] - 1 });
         }
         g.idx(c[0], c[1], c[2])
-    }
-
-    /// Separable cell-integrated Gaussian of standard deviation `sigma` [m] about `x`.
-    fn push_gaussian(&mut self, domain: &CouplingDomain, x: [f64; 3], sigma: f64) {
-        let n = domain.cells_per_axis();
-        let g = domain.grid;
-        for d in 0..3 {
-            let axis = &mut self.axis_scratch[d];
-            axis.clear();
-            let s = (x[d] - g.origin[d]) / g.h; // position in cell units
-            let sc = sigma / g.h; // sigma in cell units
-            let lo = s - SMOOTHING_CUTOFF_SIGMAS * sc;
-            let hi = s + SMOOTHING_CUTOFF_SIGMAS * sc;
-            let mut total = 0.0;
-            for i in (lo.floor() as i64)..=(hi.floor() as i64) {
-                let a = (i as f64).max(lo);
-                let b = ((i + 1) as f64).min(hi);
-                let w = normal_cdf((b - s) / sc) - normal_cdf((a - s) / sc);
-                if w <= 0.0 {
-                    continue;
-                }
-                if let Some(c) = wrap_axis(i, n[d], domain.periodic[d]) {
-                    axis.push((c, w));
-                    total += w;
-                }
-            }
-            if total <= 0.0 {
-                // Whole kernel outside a non-periodic side: use the nearest edge cell.
-                let edge = if s < 0.0 { 0 } else { n[d] - 1 };
-                axis.clear();
-                axis.push((edge, 1.0));
-            } else {
-                for e in axis.iter_mut() {
-                    e.1 /= total;
-                }
-            }
-        }
-        let [ax, ay, az] = &self.axis_scratch;
-        for &(k, wz) in az {
-            for &(j, wy) in ay {
-                for &(i, wx) in ax {
-                    self.cell.push(g.idx(i, j, k));
-                    self.weight.push(wx * wy * wz);
-                }
-            }
-        }
     }
 
     /// Solid volume per cell [m^3] added into `solid_volume` (length = cells).
@@ -486,22 +403,6 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn divided_points_have_the_sphere_centroid_and_spread() {
-        let off = divided_offsets();
-        let mut mean = [0.0; 3];
-        let mut second = 0.0;
-        for o in &off {
-            for d in 0..3 {
-                mean[d] += o[d] / 29.0;
-            }
-            second += (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]) / 29.0;
-        }
-        assert!(mean.iter().all(|m| m.abs() < 1e-15));
-        // A uniform ball has <r^2> = 3/5 R^2; the 29 points approximate it within 5 %.
-        assert!((second - 0.6).abs() < 0.03, "{second}");
     }
 
     #[test]
