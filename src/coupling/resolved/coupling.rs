@@ -4,8 +4,8 @@
 //! 1. `fluid.step(dt)`: the fluid advances ignoring the particles (the fictitious
 //!    fluid inside each particle is advanced too);
 //! 2. every particle's rigid-body velocity u_p + omega x r is imposed on the MAC faces it
-//!    covers ([`super::forcing`]; by default inside faces rigid and the covered faces of
-//!    the first outside layer linearly interpolated, [`ForcingScheme`]);
+//!    covers ([`super::forcing`]; by default inside faces rigid and every first-layer face
+//!    set from a quadratic profile, [`ForcingScheme`]);
 //! 3. `fluid.project(dt)` restores continuity (`p += phi`).
 //!
 //! Then per particle: hydrodynamic force and torque by momentum exchange plus the
@@ -22,10 +22,7 @@ use super::forces::{
     buoyancy, check_resolution, hydrodynamic_force, particle_reynolds, pressure_force,
     ParticleDiagnostics,
 };
-use super::forcing::{
-    impose_interpolated, impose_rigid_velocity, MomentumExchange, RigidMotion, WallProfile,
-};
-use crate::coupling::named::{serde_by_name, ByName};
+use super::forcing::{ForcingScheme, MomentumExchange, RigidMotion};
 use crate::fluid::{FluidSolver, StepReport};
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -44,74 +41,6 @@ pub fn fluid_layouts(fluid: &FluidSolver) -> MacLayouts {
     MacLayouts {
         cells: PointLayout::cell_centres(grid, periodic),
         faces,
-    }
-}
-
-/// How the rigid-body velocity is imposed on the covered faces.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ForcingScheme {
-    /// The seed's weighting: u <- (1 - alpha) u + alpha u_rb once per step (Hager 2014).
-    /// Its steady state depends on dt through the cut faces (they relax by alpha per step).
-    VolumeFraction,
-    /// Inside faces rigid, the covered faces of the first outside layer linearly
-    /// interpolated (Fadlun et al. 2000). An option (the default until 2026-12-15).
-    /// Measured (Stokes array, with the mean-velocity lead) 1-13 % too much drag at 8-12
-    /// cells per diameter, varying by up to 10 % with the sphere's sub-cell position;
-    /// isolated sphere at 8 cells per diameter: Re = 10 +2.08 %, Re = 54 +3.71 %.
-    Interpolated,
-    /// Inside faces rigid, EVERY first-layer face (outside, with an inside neighbour along
-    /// an axis, up to one cell out: Fadlun et al. 2000's forcing points) reconstructed from
-    /// a quadratic profile along the grid line ([`WallProfile::Quadratic`]). The default: in
-    /// Stokes flow far better than the linear forcing (array K within 2.3 % over sub-cell
-    /// positions, resolutions of 8-12 cells per diameter and steps; wall settling within
-    /// 2.5 %), as good for a settling sphere and the wake ratio, but worse for a fixed
-    /// isolated sphere at finite Re on 8 cells per diameter (Re = 10 +3.64 %, Re = 54
-    /// +6.05 %; equal to the linear forcing from 12 cells per diameter), see
-    /// [`crate::coupling::resolved`].
-    #[default]
-    QuadraticInterpolated,
-}
-
-impl ByName for ForcingScheme {
-    const NAMES: &'static [&'static str] = &["volume-fraction", "linear", "quadratic"];
-
-    fn name(&self) -> &'static str {
-        match self {
-            ForcingScheme::VolumeFraction => "volume-fraction",
-            ForcingScheme::Interpolated => "linear",
-            ForcingScheme::QuadraticInterpolated => "quadratic",
-        }
-    }
-
-    fn from_name(name: &str) -> Option<Self> {
-        [
-            ForcingScheme::VolumeFraction,
-            ForcingScheme::Interpolated,
-            ForcingScheme::QuadraticInterpolated,
-        ]
-        .into_iter()
-        .find(|scheme| scheme.name() == name)
-    }
-}
-
-serde_by_name!(ForcingScheme);
-
-impl ForcingScheme {
-    /// The profile of an interpolated forcing (None: the volume-fraction blend).
-    fn wall_profile(self) -> Option<WallProfile> {
-        match self {
-            ForcingScheme::VolumeFraction => None,
-            ForcingScheme::Interpolated => Some(WallProfile::Linear),
-            ForcingScheme::QuadraticInterpolated => Some(WallProfile::Quadratic),
-        }
-    }
-
-    /// Shell beyond the covered faces that the coverage must list for this scheme [m].
-    fn shell(self, h: f64) -> f64 {
-        match self {
-            ForcingScheme::QuadraticInterpolated => h,
-            _ => 0.0,
-        }
     }
 }
 
@@ -272,21 +201,16 @@ impl IbCoupling {
                         angular_velocity: particles.angular_velocity[i],
                     };
                     let fields = [&mut u.data[..], &mut v.data[..], &mut w.data[..]];
-                    let pass = match self.forcing.wall_profile() {
-                        None => {
-                            impose_rigid_velocity(&self.coverage[i], &motion, fields, density, h)
-                        }
-                        Some(profile) => impose_interpolated(
-                            &self.coverage[i],
-                            &self.layouts,
-                            &motion,
-                            fields,
-                            density,
-                            particles.radius[i],
-                            profile,
-                            &mut self.scratch,
-                        ),
-                    };
+                    let pass = self.forcing.impose(
+                        &self.coverage[i],
+                        &self.layouts,
+                        &motion,
+                        fields,
+                        density,
+                        h,
+                        particles.radius[i],
+                        &mut self.scratch,
+                    );
                     for d in 0..3 {
                         self.exchange[i].impulse[d] += pass.impulse[d];
                         self.exchange[i].angular_impulse[d] += pass.angular_impulse[d];

@@ -105,7 +105,7 @@ pub mod overlap;
 pub mod steady;
 pub mod with_dem;
 
-pub use coupling::{fluid_layouts, ForcingScheme, IbCoupling, ParticleView};
+pub use coupling::{fluid_layouts, IbCoupling, ParticleView};
 pub use coverage::{
     accumulate_solid_fraction, Coverage, CoveredPoint, MacLayouts, ParticleCoverage, PointLayout,
 };
@@ -114,8 +114,8 @@ pub use forces::{
     sphere_volume, ParticleDiagnostics, MIN_CELLS_PER_DIAMETER,
 };
 pub use forcing::{
-    first_layer_slip, impose_interpolated, impose_rigid_velocity, MomentumExchange, RigidMotion,
-    WallProfile,
+    first_layer_slip, impose_interpolated, impose_rigid_velocity, ForcingScheme, IbForcing,
+    MomentumExchange, RigidMotion, WallProfile,
 };
 pub use free::{step_free_spheres, FreeSphere, FreeSphereBuffers};
 pub use overlap::{disk_rectangle_area, sphere_box_overlap};

@@ -1,87 +1,10 @@
-//! Imposing the rigid-body velocity on the covered MAC faces (seed section 3.1.4,
-//! step 2 of the three-step process; Hager 2014, Shirgaonkar et al. 2009) and
-//! recording the momentum that the imposition gave the fluid (the direct-forcing
-//! momentum exchange of Uhlmann 2005, eq 18-19: f = (u_target - u*) / dt).
-//!
-//! Each covered face velocity is blended with the rigid-body velocity by the
-//! covered volume fraction of its staggered control volume alpha:
-//! `u <- (1 - alpha) u + alpha (u_p + omega x r)`, so fully covered faces move
-//! rigidly and cut faces are corrected in proportion to their solid content.
+//! Interpolated (sharp) direct forcing after Fadlun et al. (2000) / Mohd-Yusof (1997):
+//! the first-layer faces take a velocity reconstructed along a grid line from the surface.
+//! Shared by the [`super::linear`] and [`super::quadratic`] forcings, which differ in the
+//! [`WallProfile`] and in the faces the coverage lists.
 
-use super::coverage::{MacLayouts, ParticleCoverage};
-
-/// Translational and angular velocity of a rigid particle.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RigidMotion {
-    /// Centre velocity u_p [m/s].
-    pub velocity: [f64; 3],
-    /// Angular velocity omega [rad/s].
-    pub angular_velocity: [f64; 3],
-}
-
-impl RigidMotion {
-    /// Rigid-body velocity u_p + omega x r at offset `r` from the centre [m/s].
-    #[inline]
-    pub fn velocity_at(&self, r: [f64; 3]) -> [f64; 3] {
-        let w = self.angular_velocity;
-        [
-            self.velocity[0] + w[1] * r[2] - w[2] * r[1],
-            self.velocity[1] + w[2] * r[0] - w[0] * r[2],
-            self.velocity[2] + w[0] * r[1] - w[1] * r[0],
-        ]
-    }
-}
-
-/// Momentum (and its moment about the particle centre) that one imposition added
-/// to the fluid: J = rho_f sum alpha (u_target - u*) h^3 [kg m/s], L = sum r x dJ [kg m^2/s].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct MomentumExchange {
-    pub impulse: [f64; 3],
-    pub angular_impulse: [f64; 3],
-}
-
-/// Blend the face velocities `velocity[axis]` with the particle's rigid-body velocity
-/// over its coverage and return the momentum given to the fluid.
-pub fn impose_rigid_velocity(
-    coverage: &ParticleCoverage,
-    motion: &RigidMotion,
-    velocity: [&mut [f64]; 3],
-    fluid_density: f64,
-    h: f64,
-) -> MomentumExchange {
-    let mass_per_fraction = fluid_density * h * h * h;
-    let mut exchange = MomentumExchange::default();
-    for (axis, field) in velocity.into_iter().enumerate() {
-        for p in &coverage.faces[axis].points {
-            let target = motion.velocity_at(p.offset)[axis];
-            let delta = p.fraction * (target - field[p.index]);
-            field[p.index] += delta;
-            let dm = mass_per_fraction * delta;
-            exchange.impulse[axis] += dm;
-            add_moment(&mut exchange.angular_impulse, p.offset, axis, dm);
-        }
-    }
-    exchange
-}
-
-/// Add r x (dm e_axis) to `moment`.
-#[inline]
-pub(crate) fn add_moment(moment: &mut [f64; 3], r: [f64; 3], axis: usize, dm: f64) {
-    match axis {
-        0 => {
-            moment[1] += r[2] * dm;
-            moment[2] -= r[1] * dm;
-        }
-        1 => {
-            moment[2] += r[0] * dm;
-            moment[0] -= r[2] * dm;
-        }
-        _ => {
-            moment[0] += r[1] * dm;
-            moment[1] -= r[0] * dm;
-        }
-    }
-}
+use super::{add_moment, MomentumExchange, RigidMotion};
+use crate::coupling::resolved::coverage::{MacLayouts, ParticleCoverage};
 
 /// The velocity profile along the grid line from the surface to the fluid that the
 /// interpolated forcing reconstructs the first-layer velocity from.
@@ -224,7 +147,6 @@ mod tests {
     use super::*;
     use crate::coupling::resolved::coverage::MacLayouts;
     use crate::fluid::Grid;
-    use std::f64::consts::PI;
 
     fn setup() -> (Grid, MacLayouts, ParticleCoverage, [f64; 3], f64) {
         let grid = Grid::new(20, 20, 20, 1e-4, [0.0; 3]).unwrap();
@@ -234,90 +156,6 @@ mod tests {
         let mut cov = ParticleCoverage::default();
         cov.compute(&layouts, centre, radius);
         (grid, layouts, cov, centre, radius)
-    }
-
-    #[test]
-    fn translation_into_still_fluid_gives_rho_v_u() {
-        let (grid, layouts, cov, _, radius) = setup();
-        let mut u: Vec<Vec<f64>> = (0..3).map(|a| vec![0.0; layouts.faces[a].len()]).collect();
-        let motion = RigidMotion {
-            velocity: [0.01, -0.02, 0.005],
-            angular_velocity: [0.0; 3],
-        };
-        let [a, b, c] = &mut u[..] else {
-            unreachable!()
-        };
-        let ex = impose_rigid_velocity(&cov, &motion, [a, b, c], 1000.0, grid.h);
-        // Into still fluid the exchanged momentum is rho_f u_p sum(alpha) h^3 = rho_f u_p V_p.
-        let volume = 4.0 / 3.0 * PI * radius.powi(3);
-        for d in 0..3 {
-            let expected = 1000.0 * motion.velocity[d] * volume;
-            assert!(
-                ((ex.impulse[d] - expected) / expected).abs() < 1e-7,
-                "{:?}",
-                ex.impulse
-            );
-        }
-        // A fully covered face now moves with the particle.
-        let full = cov.faces[0]
-            .points
-            .iter()
-            .find(|p| p.fraction == 1.0)
-            .unwrap();
-        assert_eq!(u[0][full.index], 0.01);
-    }
-
-    #[test]
-    fn rotation_gives_angular_impulse_and_no_net_impulse() {
-        let (grid, layouts, cov, _, radius) = setup();
-        let mut u: Vec<Vec<f64>> = (0..3).map(|a| vec![0.0; layouts.faces[a].len()]).collect();
-        let omega = 30.0;
-        let motion = RigidMotion {
-            velocity: [0.0; 3],
-            angular_velocity: [0.0, 0.0, omega],
-        };
-        let [a, b, c] = &mut u[..] else {
-            unreachable!()
-        };
-        let ex = impose_rigid_velocity(&cov, &motion, [a, b, c], 1000.0, grid.h);
-        // Moment of inertia of the fluid sphere: (8 pi / 15) rho r^5.
-        let inertia = 8.0 * PI / 15.0 * 1000.0 * radius.powi(5);
-        // Cut faces sit slightly outside r (their centres lie beyond the surface), so
-        // the discrete moment is within a few per cent of the continuous one at 10 cells/d.
-        let lz = ex.angular_impulse[2] / (inertia * omega);
-        assert!((lz - 1.0).abs() < 0.03, "{lz}");
-        let scale = 1000.0 * omega * radius * radius.powi(3);
-        for d in 0..3 {
-            assert!(ex.impulse[d].abs() < 0.02 * scale, "{:?}", ex.impulse);
-        }
-        assert!(ex.angular_impulse[0].abs() < 1e-3 * inertia * omega);
-    }
-
-    #[test]
-    fn imposing_twice_changes_nothing_the_second_time_on_full_faces() {
-        let (grid, layouts, cov, _, _) = setup();
-        let mut u: Vec<Vec<f64>> = (0..3).map(|a| vec![0.0; layouts.faces[a].len()]).collect();
-        let motion = RigidMotion {
-            velocity: [0.0, 0.0, -0.03],
-            angular_velocity: [1.0, 2.0, 3.0],
-        };
-        let [a, b, c] = &mut u[..] else {
-            unreachable!()
-        };
-        impose_rigid_velocity(&cov, &motion, [&mut *a, &mut *b, &mut *c], 1000.0, grid.h);
-        let before = u.clone();
-        let [a, b, c] = &mut u[..] else {
-            unreachable!()
-        };
-        impose_rigid_velocity(&cov, &motion, [a, b, c], 1000.0, grid.h);
-        for axis in 0..3 {
-            for p in &cov.faces[axis].points {
-                let t = motion.velocity_at(p.offset)[axis];
-                let e0 = (before[axis][p.index] - t).abs();
-                let e1 = (u[axis][p.index] - t).abs();
-                assert!(e1 <= e0 * (1.0 - p.fraction) + 1e-15);
-            }
-        }
     }
 
     #[test]
