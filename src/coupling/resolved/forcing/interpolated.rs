@@ -44,8 +44,8 @@ pub fn first_layer_slip(slip1: f64, slip2: Option<f64>, delta: f64, h: f64) -> f
 /// is left free; [`ParticleCoverage::compute_faces_with_shell`] with a one-cell shell
 /// lists every first-layer face (Fadlun et al.'s forcing points). Imposed once per step
 /// after the fluid's projection, the steady state still depends on the step (with the
-/// quadratic profile by up to 1 % between dt and dt/4; measured in
-/// [`crate::coupling::resolved`]); the covered fractions give the pressure force.
+/// quadratic profile by up to 1 % between dt and dt/4, measured on the Stokes arrays of the
+/// ib-drag benchmark); the covered fractions give the pressure force.
 /// `scratch` holds the new values between the read and the write pass (reused).
 #[allow(clippy::too_many_arguments)]
 pub fn impose_interpolated(
