@@ -98,7 +98,7 @@ fn white_noise_has_flat_psd_and_brownian_motion_slope_two() {
             )
         })
         .unzip();
-    let slope = proppant::surface::least_squares_line(&x, &y).unwrap().slope;
+    let slope = proppant::analysis::linear_fit(&x, &y).unwrap().slope;
     let expected_bm = 0.5 * (5.0 + slope);
     assert!(
         (psd_bm / n - expected_bm).abs() < 0.02,

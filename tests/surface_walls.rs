@@ -62,10 +62,7 @@ fn radial_psd_slope(f: &HeightField, r_lo: usize, r_hi: usize) -> (f64, Vec<f64>
     let (x, y): (Vec<f64>, Vec<f64>) = (r_lo..=r_hi)
         .map(|r| ((r as f64).ln(), psd[r].ln()))
         .unzip();
-    (
-        proppant::surface::least_squares_line(&x, &y).unwrap().slope,
-        psd,
-    )
+    (proppant::analysis::linear_fit(&x, &y).unwrap().slope, psd)
 }
 
 proptest! {

@@ -5,9 +5,10 @@
 
 #![allow(clippy::needless_range_loop)]
 
+use proppant::correlations::sphere_volume;
 use proppant::coupling::unresolved::forces::model_a_implicit_reaction;
 use proppant::coupling::unresolved::{
-    particle_force, sphere_volume, CouplingDomain, CouplingModel, FluidAtParticle, FluidProperties,
+    particle_force, CouplingDomain, CouplingModel, FluidAtParticle, FluidProperties,
     ParticleStencils, SuspensionDragLaw, VoidFractionScheme,
 };
 use proppant::fluid::Grid;

@@ -252,23 +252,17 @@ fn error_by_metric(r: &BenchmarkResult) -> Vec<(String, Vec<ErrorPoint>)> {
 
 /// Least-squares slope of log(error) against log(size): the observed order.
 pub fn observed_order(points: &[(f64, f64)]) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = points
+    let (log_size, log_error): (Vec<f64>, Vec<f64>) = points
         .iter()
         .filter(|(s, e)| *s > 0.0 && *e > 0.0 && s.is_finite() && e.is_finite())
         .map(|(s, e)| (s.ln(), e.ln()))
-        .collect();
-    if pts.len() < 3 {
+        .unzip();
+    if log_size.len() < 3 {
         return None;
     }
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    if sxx <= 0.0 {
-        return None;
-    }
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    Some(sxy / sxx)
+    crate::analysis::linear_fit(&log_size, &log_error)
+        .ok()
+        .map(|fit| fit.slope)
 }
 
 fn write_svg(out: &Path, file: &str, fig: &Figure) -> Result<()> {

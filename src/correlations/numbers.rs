@@ -23,7 +23,7 @@ pub fn particle_reynolds(
     let d = require_positive("particle_diameter", particle_diameter)?;
     let slip = require_non_negative("slip_speed", slip_speed)?;
     let mu = require_positive("fluid_viscosity", fluid_viscosity)?;
-    Ok(rho * d * slip / mu)
+    Ok(rho * slip * d / mu)
 }
 
 /// Parallel-plate Reynolds number Re_|| = 2 rho_f u_mean a / mu (seed eq 2.7), with the

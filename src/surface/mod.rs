@@ -2,9 +2,9 @@
 //!
 //! - [`profile`]: 1-D fractional Brownian motion profiles by Fourier filtering (Saupe 1988).
 //! - [`psd`]: the 1-D power spectral density by Welch's method and the fractal
-//!   dimension from its log-log slope (seed section 4.4).
+//!   dimension from its log-log slope (seed section 4.4), fitted with
+//!   [`crate::analysis::linear_fit`] as the roughness-length slope is.
 //! - [`roughness_length`]: the roughness-length estimator (Malinverno 1990, seed eq 4.3).
-//! - [`fit`]: least-squares straight lines (shared by both estimators).
 //! - [`spectral2d`]: 2-D self-affine surfaces by spectral synthesis (Brown 1995),
 //!   with anisotropy, roll-off/cutoff and Brown's mismatched wall pairs.
 //! - [`heightfield`]: a wall z(x, y): exact RMS scaling, sub-windows, rows/columns.
@@ -37,7 +37,6 @@
 //! an isotropic 2-D PSD ~ q^-(2+2H) gives D_surface = 3 - H = D_profile + 1.
 
 pub mod discretise;
-pub mod fit;
 pub mod fracture;
 pub mod heightfield;
 pub mod mesh;
@@ -48,7 +47,6 @@ pub mod spectral2d;
 pub mod stl;
 
 pub use discretise::{in_plane_axes, quantise, solid_cell_mask, WallPlacement};
-pub use fit::{least_squares_line, Line};
 pub use fracture::{ApertureStats, Fracture};
 pub use heightfield::HeightField;
 pub use mesh::{fracture_wall_meshes, triangle_normal, Facing, TriangleMesh};

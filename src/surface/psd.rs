@@ -11,7 +11,8 @@
 //! [cycles/m]. The fit uses segment bins `fit_min_bin ..= fit_max_fraction * segment_points/2`
 //! (the Nyquist bin is never used).
 
-use super::{fit::least_squares_line, DimensionEstimate};
+use super::DimensionEstimate;
+use crate::analysis::linear_fit;
 use crate::{Error, Result};
 use realfft::num_complex::Complex;
 use realfft::{RealFftPlanner, RealToComplex};
@@ -278,7 +279,7 @@ impl PsdEstimator {
                 self.log_p.push(self.psd[m].ln());
             }
         }
-        let line = least_squares_line(&self.log_k, &self.log_p)?;
+        let line = linear_fit(&self.log_k, &self.log_p)?;
         let beta = -line.slope;
         Ok(DimensionEstimate {
             dimension: 0.5 * (5.0 - beta),

@@ -12,7 +12,8 @@
 //! `min_window_points` and `max_window_fraction * N`; windows slide by
 //! `ceil(P * (1 - overlap_fraction))` samples.
 
-use super::{fit::least_squares_line, DimensionEstimate};
+use super::DimensionEstimate;
+use crate::analysis::linear_fit;
 use crate::{Error, Result};
 
 /// Roughness-length settings (the fit band is the window-size range).
@@ -166,7 +167,7 @@ pub fn roughness_length_dimension(
             log_rms.push(rms.ln());
         }
     }
-    let line = least_squares_line(&log_w, &log_rms)?;
+    let line = linear_fit(&log_w, &log_rms)?;
     Ok(DimensionEstimate {
         dimension: 2.0 - line.slope,
         slope: line.slope,

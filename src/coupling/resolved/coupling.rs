@@ -19,10 +19,10 @@
 
 use super::coverage::{MacLayouts, ParticleCoverage, PointLayout};
 use super::forces::{
-    buoyancy, check_resolution, hydrodynamic_force, particle_reynolds, pressure_force,
-    ParticleDiagnostics,
+    buoyancy, check_resolution, hydrodynamic_force, pressure_force, ParticleDiagnostics,
 };
 use super::forcing::{ForcingScheme, MomentumExchange, RigidMotion};
+use crate::correlations::particle_reynolds;
 use crate::fluid::{FluidSolver, StepReport};
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -240,13 +240,16 @@ impl IbCoupling {
             let pressure = pressure_force(&self.coverage[i], &self.layouts, &fluid.p);
             let slip: [f64; 3] =
                 std::array::from_fn(|d| self.far_field_velocity[d] - motion.velocity[d]);
+            let slip_speed = (slip[0].powi(2) + slip[1].powi(2) + slip[2].powi(2)).sqrt();
             self.diagnostics[i] = ParticleDiagnostics {
                 force,
                 pressure_force: pressure,
                 viscous_force: std::array::from_fn(|d| force[d] - pressure[d]),
                 torque,
                 buoyancy: buoyancy(r, density, self.gravity),
-                reynolds: particle_reynolds(density, fluid.viscosity, 2.0 * r, slip),
+                // NaN (not an error) for a non-finite slip, as the diagnostics report it.
+                reynolds: particle_reynolds(density, 2.0 * r, slip_speed, fluid.viscosity)
+                    .unwrap_or(f64::NAN),
             };
             self.previous[i] = Some(motion);
         }

@@ -16,6 +16,7 @@
 
 use super::coverage::{MacLayouts, ParticleCoverage};
 use super::forcing::MomentumExchange;
+use crate::correlations::sphere_volume;
 use crate::{Error, Result};
 use std::f64::consts::PI;
 
@@ -38,12 +39,6 @@ pub fn check_resolution(particle_diameter: f64, cell_size: f64) -> Result<()> {
     Ok(())
 }
 
-/// Sphere volume (pi/6) d^3 [m^3].
-#[inline]
-pub fn sphere_volume(radius: f64) -> f64 {
-    4.0 / 3.0 * PI * radius * radius * radius
-}
-
 /// Buoyancy, seed eq 3.34: F_buoy = -(pi/6) d^3 rho_f g [N].
 /// (Used when the fluid solves for the pressure without the hydrostatic part, as
 /// CFDEM's cfdemSolverIB does; with gravity in the fluid it would be counted twice.)
@@ -55,18 +50,6 @@ pub fn buoyancy(radius: f64, fluid_density: f64, gravity: [f64; 3]) -> [f64; 3] 
         -v * fluid_density * gravity[1],
         -v * fluid_density * gravity[2],
     ]
-}
-
-/// Particle Reynolds number Re_p = rho_f |u_f - u_p| d / mu.
-#[inline]
-pub fn particle_reynolds(
-    fluid_density: f64,
-    viscosity: f64,
-    diameter: f64,
-    slip_velocity: [f64; 3],
-) -> f64 {
-    let s = (slip_velocity[0].powi(2) + slip_velocity[1].powi(2) + slip_velocity[2].powi(2)).sqrt();
-    fluid_density * s * diameter / viscosity
 }
 
 /// Hydrodynamic force [N] and torque [N m] on the particle from one imposition.
@@ -210,11 +193,5 @@ mod tests {
         };
         let (f, _) = hydrodynamic_force(&ex, 1e-3, 1000.0, 1e-3, [0.0; 3], [0.0; 3]);
         assert!((f[0] + 1e-6).abs() < 1e-18);
-    }
-
-    #[test]
-    fn reynolds_number() {
-        let re = particle_reynolds(1000.0, 0.003, 5e-4, [0.0, 0.03, -0.04]);
-        assert!((re - 1000.0 * 0.05 * 5e-4 / 0.003).abs() < 1e-12);
     }
 }

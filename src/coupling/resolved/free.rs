@@ -3,7 +3,7 @@
 //! stable for density ratios above about 1.2, which the proppant cases, 2.6, satisfy).
 
 use super::coupling::{IbCoupling, ParticleView};
-use super::forces::sphere_volume;
+use crate::correlations::sphere_volume;
 use crate::fluid::FluidSolver;
 use crate::{Error, Result};
 

@@ -52,8 +52,8 @@ pub use coverage::{
     accumulate_solid_fraction, Coverage, CoveredPoint, MacLayouts, ParticleCoverage, PointLayout,
 };
 pub use forces::{
-    buoyancy, check_resolution, hydrodynamic_force, particle_reynolds, pressure_force,
-    sphere_volume, ParticleDiagnostics, MIN_CELLS_PER_DIAMETER,
+    buoyancy, check_resolution, hydrodynamic_force, pressure_force, ParticleDiagnostics,
+    MIN_CELLS_PER_DIAMETER,
 };
 pub use forcing::{
     first_layer_slip, impose_interpolated, impose_rigid_velocity, ForcingScheme, IbForcing,

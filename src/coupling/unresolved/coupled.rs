@@ -425,7 +425,7 @@ impl UnresolvedCoupling {
                 j += 1;
                 continue;
             }
-            let volume = super::sphere_volume(self.radii_at_evaluation[p]);
+            let volume = crate::correlations::sphere_volume(self.radii_at_evaluation[p]);
             for (c, w) in self.stencils.of(p) {
                 previous[c] += volume * w * inv_cell; // alpha_f = 1 - V_solid / V_c
             }
@@ -566,7 +566,7 @@ mod tests {
                 source: [vec![0.0; n_cells], vec![0.0; n_cells], vec![0.0; n_cells]],
             };
             let r = 2.5e-4;
-            let m = 2600.0 * super::super::sphere_volume(r);
+            let m = 2600.0 * crate::correlations::sphere_volume(r);
             let mut dem = FreeParticles {
                 x: vec![[1.2e-3, 2.5e-3, 3.3e-3], [4.1e-3, 0.2e-3, 5.9e-3]],
                 v: vec![[0.05, -0.02, 0.01], [-0.03, 0.0, 0.04]],

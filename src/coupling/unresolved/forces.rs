@@ -5,7 +5,7 @@
 //! hydrostatic gradient is rho_f g), in Model B explicitly as -rho_f V_p g.
 
 use super::drag::SuspensionDragLaw;
-use super::kernel::sphere_volume;
+use crate::correlations::sphere_volume;
 use serde::{Deserialize, Serialize};
 
 /// The coupling form ("Model A" / "Model B" in CFDEMcoupling).

@@ -21,5 +21,5 @@ pub use coupled::{
 };
 pub use drag::{SuspensionDrag, SuspensionDragLaw};
 pub use forces::{particle_force, CouplingModel, FluidAtParticle, FluidProperties, ParticleForce};
-pub use kernel::{sphere_volume, trilinear, CouplingDomain, ParticleStencils, VoidFractionScheme};
+pub use kernel::{trilinear, CouplingDomain, ParticleStencils, VoidFractionScheme};
 pub use simulation::CoupledSimulation;

@@ -23,6 +23,7 @@ pub use centre::Centre;
 pub use divided::Divided;
 pub use smoothed::{Smoothed, DEFAULT_SMOOTHING_WIDTH_PER_DIAMETER};
 
+use crate::correlations::sphere_volume;
 use crate::coupling::named::{serde_by_name, ByName};
 use crate::fluid::Grid;
 use crate::{Error, Result};
@@ -321,12 +322,6 @@ impl ParticleStencils {
             }
         }
     }
-}
-
-/// Volume of a sphere of radius `r` [m^3].
-#[inline]
-pub fn sphere_volume(r: f64) -> f64 {
-    4.0 / 3.0 * std::f64::consts::PI * r * r * r
 }
 
 /// Trilinear interpolation of a cell-centred field to a point (an alternative to
