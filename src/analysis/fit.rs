@@ -1,8 +1,11 @@
-//! Least-squares fits: straight lines (front height against time) and polynomials
-//! (seed eq 5.5, particle count = A x^2 + B x + C, fitted by least squares).
+//! Least-squares fits: straight lines (front height against time, the log-log slopes of
+//! the fractal-dimension estimators, observed orders of convergence) and polynomials (seed
+//! eq 5.5, particle count = A x^2 + B x + C, fitted by least squares). Both solve the
+//! overdetermined system with faer's Householder QR.
 
 use crate::{Error, Result};
-use nalgebra::{DMatrix, DVector};
+use faer::prelude::SolveLstsq;
+use faer::Mat;
 
 /// A least-squares straight line y = intercept + slope x.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,17 +78,13 @@ fn r_squared(y: &[f64], residual_sum_of_squares: f64) -> f64 {
     }
 }
 
-/// Least-squares straight line through (x, y); needs >= 2 samples with distinct x.
+/// Least-squares straight line through (x, y); needs >= 2 samples with distinct x. Solved
+/// by QR on the design matrix [1, x - mean(x)] (centred, so its columns are orthogonal).
 pub fn linear_fit(x: &[f64], y: &[f64]) -> Result<LinearFit> {
     check_samples(x, y, 2)?;
     let n = x.len() as f64;
     let mean_x = x.iter().sum::<f64>() / n;
-    let mean_y = y.iter().sum::<f64>() / n;
-    let (mut s_xx, mut s_xy) = (0.0, 0.0);
-    for (xi, yi) in x.iter().zip(y) {
-        s_xx += (xi - mean_x).powi(2);
-        s_xy += (xi - mean_x) * (yi - mean_y);
-    }
+    let s_xx: f64 = x.iter().map(|xi| (xi - mean_x).powi(2)).sum();
     if s_xx <= 0.0 {
         return Err(Error::invalid(
             "x",
@@ -93,8 +92,11 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> Result<LinearFit> {
             "at least two distinct x values",
         ));
     }
-    let slope = s_xy / s_xx;
-    let intercept = mean_y - slope * mean_x;
+    let design = Mat::from_fn(x.len(), 2, |i, k| if k == 0 { 1.0 } else { x[i] - mean_x });
+    let rhs = Mat::from_fn(y.len(), 1, |i, _| y[i]);
+    let solution = design.qr().solve_lstsq(&rhs);
+    let slope = solution[(1, 0)];
+    let intercept = solution[(0, 0)] - slope * mean_x;
     let residual: f64 = x
         .iter()
         .zip(y)
@@ -114,8 +116,9 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> Result<LinearFit> {
 }
 
 /// Least-squares polynomial of `degree` through (x, y) (seed eq 5.5 is degree 2). Solved by
-/// SVD on the Vandermonde matrix of the centred and scaled abscissa t = (x - m)/s, then
-/// expanded back to powers of x. Needs more samples than the degree and enough distinct x.
+/// QR on the Vandermonde matrix of the centred and scaled abscissa t = (x - m)/s (its
+/// singular values refuse a rank-deficient one), then expanded back to powers of x. Needs
+/// more samples than the degree and enough distinct x.
 pub fn polynomial_fit(x: &[f64], y: &[f64], degree: usize) -> Result<PolynomialFit> {
     check_samples(x, y, degree + 1)?;
     let n = x.len();
@@ -126,13 +129,18 @@ pub fn polynomial_fit(x: &[f64], y: &[f64], degree: usize) -> Result<PolynomialF
         });
     let centre = 0.5 * (min + max);
     let scale = if max > min { 0.5 * (max - min) } else { 1.0 };
-    let vandermonde = DMatrix::from_fn(n, degree + 1, |i, k| {
+    let vandermonde = Mat::from_fn(n, degree + 1, |i, k| {
         ((x[i] - centre) / scale).powi(k as i32)
     });
-    let rhs = DVector::from_column_slice(y);
-    let svd = vandermonde.clone().svd(true, true);
-    let largest = svd.singular_values.max();
-    let smallest = svd.singular_values.min();
+    let rhs = Mat::from_fn(n, 1, |i, _| y[i]);
+    let singular = vandermonde
+        .singular_values()
+        .map_err(|detail| Error::Numerical {
+            context: "polynomial least squares".into(),
+            detail: format!("{detail:?}"),
+        })?;
+    let largest = singular.iter().copied().fold(0.0, f64::max);
+    let smallest = singular.iter().copied().fold(f64::INFINITY, f64::min);
     if smallest.is_nan() || smallest <= 1e-12 * largest {
         return Err(Error::invalid(
             "x",
@@ -143,11 +151,14 @@ pub fn polynomial_fit(x: &[f64], y: &[f64], degree: usize) -> Result<PolynomialF
             ),
         ));
     }
-    let scaled = svd.solve(&rhs, 0.0).map_err(|detail| Error::Numerical {
-        context: "polynomial least squares".into(),
-        detail: detail.to_string(),
-    })?;
-    let residual: f64 = (&vandermonde * &scaled - &rhs).iter().map(|r| r * r).sum();
+    let scaled = vandermonde.qr().solve_lstsq(&rhs);
+    let scaled = scaled.col_as_slice(0);
+    let residual: f64 = (0..n)
+        .map(|i| {
+            let fitted: f64 = (0..=degree).map(|k| vandermonde[(i, k)] * scaled[k]).sum();
+            (fitted - y[i]).powi(2)
+        })
+        .sum();
     // Expand sum_k c_k ((x - m)/s)^k into powers of x.
     let mut coefficients = vec![0.0; degree + 1];
     for (k, c) in scaled.iter().enumerate() {
