@@ -3,7 +3,7 @@
 //! speed the DEM time-step guard starts from. `build` and `check` both use them.
 
 use super::schema::{FluidBoundary, Scene, Wall};
-use crate::correlations::{self, DragLaw, SettlingSphere};
+use crate::correlations::{self, SettlingSphere, SingleSphereDrag};
 
 /// The mechanical aperture a scene implies: a rough fracture's aperture, or the gap
 /// between two parallel plane walls facing each other.
@@ -65,7 +65,7 @@ pub fn terminal(
     if sphere.particle_density <= sphere.fluid_density {
         return Err("particles not denser than the fluid".into());
     }
-    correlations::terminal_settling(sphere, DragLaw::DallaValle)
+    correlations::terminal_settling(sphere, SingleSphereDrag::DallaValle)
         .map_err(|e| format!("no terminal settling: {e}"))
 }
 

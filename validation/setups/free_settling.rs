@@ -13,7 +13,7 @@
 //! `validation/tests/resolved_free_settling.rs`; the box study that chose [`FULL_SIZE`] is in
 //! `validation/benchmarks/ib_drag_verification/README.md`.
 
-use proppant::correlations::{terminal_velocity, DragLaw, SettlingSphere};
+use proppant::correlations::{terminal_velocity, SettlingSphere, SingleSphereDrag};
 use proppant::coupling::resolved::{step_free_spheres, FreeSphere, FreeSphereBuffers, IbCoupling};
 use proppant::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
 use proppant::Result;
@@ -72,7 +72,7 @@ pub struct FreeSettlingRun {
 /// Terminal velocity of the Clift-Grace-Weber drag at the Done-when properties [m/s].
 pub fn reference_velocity() -> Result<f64> {
     let sphere = SettlingSphere::new(DIAMETER, PARTICLE_DENSITY, FLUID_DENSITY, VISCOSITY);
-    terminal_velocity(&sphere, DragLaw::CliftGraceWeber)
+    terminal_velocity(&sphere, SingleSphereDrag::CliftGraceWeber)
 }
 
 /// Settle one free sphere from rest; `progress(fraction, speed [m/s])` is called every 1/20
@@ -209,7 +209,7 @@ pub fn run_free_array(
 }
 
 /// A triply periodic fluid with zero net vertical flux (the frame of a settling sphere)
-/// and the explicit viscous term (see the module docs of coupling::resolved).
+/// and the explicit viscous term (the IB forcing study is in validation/benchmarks/ib_drag_verification/README.md).
 fn zero_flux_periodic_fluid(grid: Grid, density: f64, viscosity: f64) -> Result<FluidSolver> {
     let mut fluid = FluidSolver::new(grid, Boundaries::triply_periodic(), density, viscosity)?;
     fluid.numerics.viscous_scheme = ViscousScheme::Explicit;

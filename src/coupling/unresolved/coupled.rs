@@ -14,7 +14,7 @@
 
 use super::forces::{particle_force, CouplingModel, FluidAtParticle, FluidProperties};
 use super::kernel::{CouplingDomain, ParticleStencils, VoidFractionScheme};
-use super::DragLaw;
+use super::SuspensionDragLaw;
 use crate::{Error, Result};
 use std::time::Instant;
 
@@ -122,7 +122,7 @@ impl VelocitySampling {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CouplingSettings {
     pub model: CouplingModel,
-    pub drag: DragLaw,
+    pub drag: SuspensionDragLaw,
     pub scheme: VoidFractionScheme,
     /// DEM steps per CFD step (seed: 100).
     pub dem_steps_per_cfd_step: usize,
@@ -137,7 +137,7 @@ impl CouplingSettings {
     pub fn seed_default() -> Self {
         Self {
             model: CouplingModel::ModelA,
-            drag: DragLaw::DiFelice,
+            drag: SuspensionDragLaw::DiFelice,
             scheme: VoidFractionScheme::Divided,
             dem_steps_per_cfd_step: 100,
             velocity_sampling: VelocitySampling::Kernel,
@@ -425,7 +425,7 @@ impl UnresolvedCoupling {
                 j += 1;
                 continue;
             }
-            let volume = super::sphere_volume(self.radii_at_evaluation[p]);
+            let volume = crate::correlations::sphere_volume(self.radii_at_evaluation[p]);
             for (c, w) in self.stencils.of(p) {
                 previous[c] += volume * w * inv_cell; // alpha_f = 1 - V_solid / V_c
             }
@@ -566,7 +566,7 @@ mod tests {
                 source: [vec![0.0; n_cells], vec![0.0; n_cells], vec![0.0; n_cells]],
             };
             let r = 2.5e-4;
-            let m = 2600.0 * super::super::sphere_volume(r);
+            let m = 2600.0 * crate::correlations::sphere_volume(r);
             let mut dem = FreeParticles {
                 x: vec![[1.2e-3, 2.5e-3, 3.3e-3], [4.1e-3, 0.2e-3, 5.9e-3]],
                 v: vec![[0.05, -0.02, 0.01], [-0.03, 0.0, 0.04]],

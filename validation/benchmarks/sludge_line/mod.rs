@@ -12,7 +12,7 @@ use crate::{
     SeriesStyle, Tier,
 };
 use proppant::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, DragLaw, VelocitySampling,
+    CoupledSimulation, CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling,
     VoidFractionScheme,
 };
 use proppant::dem::{Boundary, Domain, ParticleInit};
@@ -258,7 +258,7 @@ pub fn build(
     )?;
     let settings = CouplingSettings {
         model,
-        drag: DragLaw::DiFelice,
+        drag: SuspensionDragLaw::DiFelice,
         scheme: VoidFractionScheme::Divided,
         dem_steps_per_cfd_step: controls.dem_steps_per_cfd_step,
         velocity_sampling: VelocitySampling::Kernel,
@@ -346,7 +346,7 @@ fn single_particle() -> Result<(f64, f64)> {
     };
     let v_t = proppant::correlations::terminal_velocity(
         &sphere,
-        proppant::correlations::DragLaw::DallaValle,
+        proppant::correlations::SingleSphereDrag::DallaValle,
     )?;
     let re = scene::FLUID_DENSITY * v_t * scene::PARTICLE_DIAMETER / scene::FLUID_VISCOSITY;
     Ok((v_t, re))

@@ -12,7 +12,7 @@ use crate::{
     SeriesStyle, Tier,
 };
 use proppant::coupling::unresolved::{
-    CouplingModel, CouplingSettings, DragLaw, VelocitySampling, VoidFractionScheme,
+    CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling, VoidFractionScheme,
 };
 use proppant::Result;
 
@@ -61,7 +61,7 @@ pub fn drop(
     let side = n as f64 * h;
     let settings = CouplingSettings {
         model: CouplingModel::ModelA,
-        drag: DragLaw::DiFelice,
+        drag: SuspensionDragLaw::DiFelice,
         scheme: VoidFractionScheme::Divided,
         dem_steps_per_cfd_step: interval,
         velocity_sampling: VelocitySampling::Kernel,

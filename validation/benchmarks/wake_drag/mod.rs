@@ -13,7 +13,7 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::correlations::DragLaw;
+use proppant::correlations::SingleSphereDrag;
 use proppant::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
 use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, InletProfile, ViscousScheme};
 use proppant::Result;
@@ -188,8 +188,12 @@ impl Benchmark for WakeDrag {
             start.elapsed().as_secs_f64()
         ));
         // Seed eqs 1.2-1.4: the single-particle drag from Dalla Valle's C_D.
-        let dalla_valle =
-            DragLaw::DallaValle.drag_coefficient(REYNOLDS)? * 0.5 * DENSITY * speed * speed * area;
+        let dalla_valle = SingleSphereDrag::DallaValle.drag_coefficient(REYNOLDS)?
+            * 0.5
+            * DENSITY
+            * speed
+            * speed
+            * area;
         let gated = (cells - 8.0).abs() < 1e-9;
         for (k, &(spacing, reference)) in spacings.iter().enumerate() {
             let case = format!("L/d={spacing}");
