@@ -455,7 +455,7 @@ fn time_step_guard_refuses_too_large_step_naming_both_time_scales() {
         "{}",
         l.rayleigh
     );
-    assert_eq!(sys.dt, (0.2 * l.rayleigh).min(0.02 * l.hertz));
+    assert_eq!(sys.dt(), (0.2 * l.rayleigh).min(0.02 * l.hertz));
 }
 
 #[test]

@@ -219,7 +219,7 @@ fn factory_inserts_without_overlap_up_to_target_fraction() {
     );
     s.add_factory(f).unwrap();
     s.run(200).unwrap();
-    let fraction = s.factories[0].volume_fraction(&s);
+    let fraction = s.factories[0].volume_fraction(&s.particles);
     assert!(s.factories[0].inserted > 20);
     // inserted up to the target (particles fall out of the region meanwhile)
     assert!(fraction <= 0.1 + 0.02, "{fraction}");

@@ -73,7 +73,7 @@ fn run(
 ) -> (f64, f64, bool) {
     dem.check_time_step().unwrap();
     let interval = dem_steps_per_fluid_step(fluid, dem, 0.5, 0.95).unwrap();
-    let dt = interval as f64 * dem.dt;
+    let dt = interval as f64 * dem.dt();
     let mut worst_wall: f64 = f64::INFINITY;
     let mut worst_pair: f64 = f64::INFINITY;
     let mut touched = false;
@@ -98,7 +98,9 @@ fn run(
     eprintln!(
         "{interval} DEM steps of {:.3e} s per IB step; end positions {:?}, velocities {:?}; \
          smallest wall gap {worst_wall:.3e} m, pair gap {worst_pair:.3e} m",
-        dem.dt, dem.particles.position, dem.particles.velocity
+        dem.dt(),
+        dem.particles.position,
+        dem.particles.velocity
     );
     (worst_wall, worst_pair, touched)
 }

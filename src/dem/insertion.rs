@@ -1,11 +1,10 @@
 //! Insertion regions ("factories"): spheres placed at random in a box, without overlap
 //! with particles or walls, at a rate, until the region holds a target volume fraction.
+//! This file holds the region and its random draws; the insertion stage that places
+//! the spheres is `dem::step::insertion` (it runs after every step).
 
 use super::material::MaterialTable;
-use super::particles::ParticleInit;
-use super::system::DemSystem;
-use super::vec3::{dot, sub};
-use super::walls::ContactSet;
+use super::particles::Particles;
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -108,9 +107,8 @@ impl Factory {
     }
 
     /// Solid volume fraction of the region (particles counted by centre).
-    pub fn volume_fraction(&self, sys: &DemSystem) -> f64 {
-        let p = &sys.particles;
-        let region_volume: f64 = (0..3).map(|d| self.hi[d] - self.lo[d]).product();
+    pub fn volume_fraction(&self, p: &Particles) -> f64 {
+        let region_volume = self.region_volume();
         let solid: f64 = (0..p.len())
             .filter(|&i| {
                 (0..3).all(|d| p.position[i][d] >= self.lo[d] && p.position[i][d] <= self.hi[d])
@@ -120,70 +118,37 @@ impl Factory {
         solid / region_volume
     }
 
-    /// Insert this step's share (called by the system after each step).
-    pub(crate) fn insert(&mut self, sys: &mut DemSystem) -> Result<()> {
-        self.pending += self.rate * sys.dt;
-        let mut count = self.pending.floor() as u64;
-        if count == 0 {
-            return Ok(());
-        }
-        self.pending -= count as f64;
-        let mut fraction = self.volume_fraction(sys);
-        let region_volume: f64 = (0..3).map(|d| self.hi[d] - self.lo[d]).product();
-        while count > 0 && fraction < self.target_volume_fraction {
-            let [rmin, rmax] = self.radius_range;
-            let radius = if rmax > rmin {
-                self.rng.gen_range(rmin..=rmax)
-            } else {
-                rmin
-            };
-            let mut placed = false;
-            for _ in 0..self.attempts {
-                let x = [0, 1, 2].map(|d| {
-                    self.rng
-                        .gen_range(self.lo[d] + radius..=self.hi[d] - radius)
-                });
-                if is_free(sys, x, radius) {
-                    sys.add_particle(
-                        ParticleInit::at(x, radius, self.material).with_velocity(self.velocity),
-                    )?;
-                    self.inserted += 1;
-                    fraction += 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / region_volume;
-                    placed = true;
-                    break;
-                }
-            }
-            if !placed {
-                break; // region too crowded this step; try again later
-            }
-            count -= 1;
-        }
-        Ok(())
+    /// Volume of the region [m^3].
+    pub fn region_volume(&self) -> f64 {
+        (0..3).map(|d| self.hi[d] - self.lo[d]).product()
     }
-}
 
-/// No overlap with any particle (minimum image on periodic axes) or wall.
-fn is_free(sys: &DemSystem, x: [f64; 3], radius: f64) -> bool {
-    let p = &sys.particles;
-    let ext = sys.domain.extent();
-    for j in 0..p.len() {
-        let mut d = sub(x, p.position[j]);
-        for (a, da) in d.iter_mut().enumerate() {
-            if sys.domain.is_periodic(a) {
-                *da -= ext[a] * (*da / ext[a]).round();
-            }
+    /// The whole number of particles due after a step of `dt` (the fraction is carried
+    /// over to the next step).
+    pub(in crate::dem) fn take_due(&mut self, dt: f64) -> u64 {
+        self.pending += self.rate * dt;
+        let count = self.pending.floor() as u64;
+        if count > 0 {
+            self.pending -= count as f64;
         }
-        let reach = radius + p.radius[j];
-        if dot(d, d) < reach * reach {
-            return false;
+        count
+    }
+
+    /// A radius drawn uniformly from `radius_range`.
+    pub(in crate::dem) fn draw_radius(&mut self) -> f64 {
+        let [rmin, rmax] = self.radius_range;
+        if rmax > rmin {
+            self.rng.gen_range(rmin..=rmax)
+        } else {
+            rmin
         }
     }
-    let mut set = ContactSet::default();
-    for w in &sys.walls {
-        w.contacts(x, radius, &mut set);
-        if set.len > 0 {
-            return false;
-        }
+
+    /// A centre drawn uniformly where a sphere of `radius` lies inside the region.
+    pub(in crate::dem) fn draw_position(&mut self, radius: f64) -> [f64; 3] {
+        [0, 1, 2].map(|d| {
+            self.rng
+                .gen_range(self.lo[d] + radius..=self.hi[d] - radius)
+        })
     }
-    true
 }

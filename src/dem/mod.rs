@@ -1,19 +1,23 @@
 //! Discrete element method (seed section 3.1.1, eqs 3.1-3.6): spheres with Hertz-Mindlin
-//! (or linear spring-dashpot) contacts exactly as LIGGGHTS 3.8, walls, boundaries,
+//! (or linear spring-dashpot) contacts, walls, boundaries,
 //! insertion, cell-list Verlet neighbour search, velocity-Verlet integration, a
 //! Rayleigh/Hertz time-step guard and fault detection.
 //!
-//! Coupling hooks (CONTRACTS.md): [`Particles::external_force`] and
-//! [`Particles::external_torque`] are added at every step; [`Particles::fixed`] marks
-//! prescribed-motion particles; [`Particles::id`] is stable across removals.
+//! Coupling hooks: [`Particles::external_force`] and [`Particles::external_torque`] are
+//! added at every step; [`Particles::fixed`] marks prescribed-motion particles;
+//! [`Particles::id`] is stable across removals.
+//!
+//! Layout: state apart from stages. [`state`] holds the [`DemSystem`] (particles, walls,
+//! domain, factories and the buffers kept between steps), [`parameters`] its knobs,
+//! [`step`] one file per stage of [`DemSystem::step`], `checkpoint` its save and restore.
 //!
 //! One step ([`DemSystem::step`]) is LIGGGHTS' `fix nve/sphere` order: half kick with the
 //! last forces, drift, wall motion, boundaries (reflect / destroy), neighbour-list rebuild
 //! when a particle moved more than half the skin, forces (pairs, walls, gravity, external
 //! hook), half kick, fault check. [`DampingVelocity::HalfStep`] reproduces LIGGGHTS 3.8
-//! exactly (same final kinetic energy to 7 digits after 1000 steps of the 50 000-sphere
-//! lattice scene); the default [`DampingVelocity::Predicted`] keeps the realised
-//! restitution within 0.1 % at the default time step (see the dem-contact benchmark).
+//! (same final kinetic energy to 7 digits after 1000 steps of the 50 000-sphere lattice
+//! scene); the default [`DampingVelocity::Predicted`] keeps the realised restitution
+//! within 0.1 % at the default time step (see the dem-contact benchmark).
 //!
 //! Walls: [`PlaneWall`], [`TriangleMesh`] (from `&[[[f64; 3]; 3]]`), [`HeightField`]
 //! (regular grid, fast cell lookup), each with a material and a prescribed velocity.
@@ -29,13 +33,16 @@
 //! sys.run(1000).unwrap();
 //! ```
 
+mod checkpoint;
 pub mod contact;
 pub mod domain;
 pub mod insertion;
 pub mod material;
 pub mod neighbor;
+pub mod parameters;
 pub mod particles;
-pub mod system;
+pub mod state;
+pub mod step;
 pub mod timestep;
 pub mod vec3;
 pub mod walls;
@@ -45,7 +52,8 @@ pub use domain::{Boundary, Domain};
 pub use insertion::Factory;
 pub use material::{Interaction, Material, MaterialTable, PairCoefficients};
 pub use neighbor::NeighborList;
+pub use parameters::{DampingVelocity, DemParameters, TimeStep};
 pub use particles::{ParticleInit, Particles};
-pub use system::{DampingVelocity, DemParameters, DemSystem, StageTimers, TimeStep};
+pub use state::{DemSystem, StageTimers};
 pub use timestep::{hertz_time, rayleigh_time, TimeStepLimits};
 pub use walls::{HeightField, PlaneWall, TriangleMesh, Wall, WallShape};

@@ -1,4 +1,4 @@
-//! Particles as a structure of arrays (CONTRACTS.md): every per-particle quantity is one
+//! Particles as a structure of arrays: every per-particle quantity is one
 //! public `Vec`, index `i` is particle `i`; `id` is stable across removals.
 
 /// Moment of inertia factor of a solid sphere, I = 2/5 m r^2.

@@ -703,12 +703,12 @@ impl Simulation {
     /// auto mode).
     pub fn dt(&self) -> f64 {
         match (&self.dem, &self.fluid, &self.coupling) {
-            (Some(d), _, Some(c)) => c.settings.dem_steps_per_cfd_step as f64 * d.dt,
+            (Some(d), _, Some(c)) => c.settings.dem_steps_per_cfd_step as f64 * d.dt(),
             (Some(d), Some(_), None) => match self.scene.coupling {
-                Coupling::Resolved { interval, .. } => interval as f64 * d.dt,
-                _ => d.dt,
+                Coupling::Resolved { interval, .. } => interval as f64 * d.dt(),
+                _ => d.dt(),
             },
-            (Some(d), _, None) => d.dt,
+            (Some(d), _, None) => d.dt(),
             (None, Some(f), _) => self.cfd_dt(f),
             (None, None, _) => 0.0,
         }

@@ -75,7 +75,7 @@ pub fn couple(
             CouplingModel::ModelB => VolumeAveraging::ModelB,
         };
         fluid.gravity = dem.params.gravity;
-        dem.params.time_step = crate::dem::TimeStep::Fixed(dem.dt);
+        dem.fix_time_step();
         return Ok(CoupledSimulation {
             fluid,
             dem,
@@ -83,7 +83,7 @@ pub fn couple(
         });
     }
     dem.check_time_step()?;
-    dem.params.time_step = crate::dem::TimeStep::Fixed(dem.dt);
+    dem.fix_time_step();
     CoupledSimulation::new(fluid, dem, settings)
 }
 
@@ -132,7 +132,7 @@ pub fn couple_resolved(
     if !restored {
         dem.check_time_step()?;
     }
-    dem.params.time_step = crate::dem::TimeStep::Fixed(dem.dt);
+    dem.fix_time_step();
     Ok(ResolvedCoupling {
         ib,
         last_velocity: Vec::new(),

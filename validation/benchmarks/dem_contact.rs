@@ -138,7 +138,7 @@ pub fn single_impact(
         sys.step()?;
         let g = gap_of(&sys);
         let t = sys.time;
-        let dt_now = sys.dt;
+        let dt_now = sys.dt();
         if start.is_none() && g < 0.0 && previous_gap >= 0.0 {
             start = Some(t - dt_now + dt_now * previous_gap / (previous_gap - g));
         } else if start.is_some() && g >= 0.0 && previous_gap < 0.0 {
@@ -172,7 +172,7 @@ pub fn single_impact(
             rebound_tangential_velocity: vt,
             rebound_spin: spin,
         },
-        sys.dt,
+        sys.dt(),
     ))
 }
 
@@ -211,7 +211,7 @@ fn single_impact_setup_dt(
         )?;
     }
     sys.check_time_step()?;
-    Ok(((), sys.dt))
+    Ok(((), sys.dt()))
 }
 
 /// One LIGGGHTS 3.8 single-impact row of reference-data/dem_single_impact_liggghts.csv.

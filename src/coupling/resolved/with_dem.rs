@@ -6,7 +6,7 @@
 //! particle-particle and particle-wall contacts. The particles' weight comes from the
 //! DEM's gravity, which must equal the coupling's (buoyancy uses [`IbCoupling::gravity`]).
 //!
-//! The CFD step is `interval x dem.dt` exactly, so the impulse the particles receive over
+//! The CFD step is `interval x dem.dt()` exactly, so the impulse the particles receive over
 //! one interval is the one the imposition took from the fluid in that step.
 
 use super::coupling::{IbCoupling, ParticleView};
@@ -14,7 +14,7 @@ use crate::dem::DemSystem;
 use crate::fluid::{FluidSolver, StepReport};
 use crate::{Error, Result};
 
-/// Largest number of DEM steps per IB step whose CFD step `interval x dem.dt` keeps
+/// Largest number of DEM steps per IB step whose CFD step `interval x dem.dt()` keeps
 /// the fluid within `fraction` of its stable step at Courant number `cfl`
 /// and the explicit viscous limit h^2 / (16 nu) (the IB is run with the explicit viscous
 /// scheme, see the module docs of `resolved`); at least 1.
@@ -24,7 +24,7 @@ pub fn dem_steps_per_fluid_step(
     cfl: f64,
     fraction: f64,
 ) -> Result<usize> {
-    crate::error::require_positive("dem.dt", dem.dt)?;
+    crate::error::require_positive("dem.dt()", dem.dt())?;
     let limit = fraction * fluid.stable_dt(cfl);
     let nu = fluid.viscosity / fluid.density;
     let h = fluid.grid.h;
@@ -32,7 +32,7 @@ pub fn dem_steps_per_fluid_step(
     let viscous =
         fraction * crate::fluid::solver::EXPLICIT_VISCOUS_LIMIT * h * h / nu.max(f64::MIN_POSITIVE);
     let limit = limit.min(viscous);
-    Ok(((limit / dem.dt).floor() as usize).max(1))
+    Ok(((limit / dem.dt()).floor() as usize).max(1))
 }
 
 /// One coupled step: the IB fluid step with the DEM particles' current rigid motion,
@@ -53,10 +53,10 @@ pub fn step_with_dem(
             "an integer >= 1",
         ));
     }
-    if dem.dt == 0.0 {
+    if dem.dt() == 0.0 {
         dem.check_time_step()?;
     }
-    crate::error::require_positive("dem.dt", dem.dt)?;
+    crate::error::require_positive("dem.dt()", dem.dt())?;
     if dem.params.gravity != ib.gravity {
         return Err(Error::invalid(
             "dem.gravity with the resolved coupling",
@@ -68,7 +68,7 @@ pub fn step_with_dem(
             ),
         ));
     }
-    let dt = interval as f64 * dem.dt;
+    let dt = interval as f64 * dem.dt();
     let p = &dem.particles;
     let report = ib.step(
         fluid,

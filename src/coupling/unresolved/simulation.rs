@@ -60,7 +60,7 @@ impl ParticlePhase for DemSystem {
         &mut self.particles.external_force
     }
     fn dt(&self) -> f64 {
-        self.dt
+        DemSystem::dt(self)
     }
     fn advance(&mut self) -> Result<()> {
         self.step()
@@ -107,7 +107,7 @@ pub struct CoupledSimulation {
 
 impl CoupledSimulation {
     /// Couple `fluid` and `dem` with `settings`. The DEM needs a fixed time step
-    /// (`TimeStep::Fixed`): the CFD step is `dem_steps_per_cfd_step * dem.dt`. The
+    /// (`TimeStep::Fixed`): the CFD step is `dem_steps_per_cfd_step * dem.dt()`. The
     /// fluid's volume averaging is set from the coupling model and its gravity from
     /// the DEM's (one gravity for both phases). The void fraction and coupling forces
     /// are evaluated once here, so the first CFD solve already sees the particles.
@@ -116,10 +116,10 @@ impl CoupledSimulation {
         mut dem: DemSystem,
         settings: CouplingSettings,
     ) -> Result<Self> {
-        if !(dem.dt.is_finite() && dem.dt > 0.0) {
+        if !(dem.dt().is_finite() && dem.dt() > 0.0) {
             return Err(Error::invalid(
                 "dem.time_step (coupled run)",
-                dem.dt,
+                dem.dt(),
                 "a fixed DEM time step > 0 s (TimeStep::Fixed)",
             ));
         }
@@ -188,7 +188,7 @@ impl CoupledSimulation {
             }
         }
         let particles = self.dem.particles.linear_momentum();
-        let half_kick = 0.5 * self.dem.dt;
+        let half_kick = 0.5 * self.dem.dt();
         let p = &self.dem.particles;
         let g = self.dem.params.gravity;
         let mut owed = [0.0; 3];

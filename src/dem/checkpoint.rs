@@ -3,13 +3,13 @@
 //! the predicted velocities, dt, time and step counters — so a restored system
 //! continues bit-identically.
 //!
-//! This file lives with the other I/O code but is compiled as a child module of
-//! `dem::system` (one `#[path]` line there), because the state it saves is private to
-//! the DEM step. The destructuring below lists every field without `..`, so adding a
-//! field to `DemSystem`, `Particles` or the wall lists is a compile error here until
-//! the checkpoint handles it.
+//! The container format (sections, [`Codec`]) is [`crate::io::checkpoint`]; this file
+//! says what of the DEM state goes into it. The destructuring below lists every field
+//! without `..`, so adding a field to `DemSystem`, `Particles` or the wall lists is a
+//! compile error here until the checkpoint handles it.
 
-use super::{DemSystem, WallEntry, WallList, WallSlot};
+use super::parameters::TimeStep;
+use super::state::{DemSystem, WallEntry, WallList, WallSlot};
 use crate::dem::neighbor::PairEntry;
 use crate::dem::particles::Particles;
 use crate::dem::timestep::TimeStepLimits;
@@ -85,7 +85,6 @@ impl DemSystem {
             domain: _, // rebuilt from the scene
             params: _, // rebuilt from the scene
             factories,
-            dt,
             time,
             step_count,
             removed_count,
@@ -145,7 +144,8 @@ impl DemSystem {
         e.put(fixed);
         e.put(next_id);
         e.put(&walls.iter().map(|w| w.displacement).collect::<Vec<_>>());
-        e.put(dt);
+        // the step in use (DemSystem::dt, derived from params and limits)
+        e.put(&self.dt());
         e.put(time);
         e.put(step_count);
         e.put(removed_count);
@@ -235,7 +235,7 @@ impl DemSystem {
         for (w, x) in self.walls.iter_mut().zip(displacement) {
             w.displacement = x;
         }
-        self.dt = d.get()?;
+        let dt: f64 = d.get()?;
         self.time = d.get()?;
         self.step_count = d.get()?;
         self.removed_count = d.get()?;
@@ -292,6 +292,10 @@ impl DemSystem {
                 impact_speed,
                 max_dt,
             });
+        // a step that the scene's rule does not give (e.g. fixed by a coupling) is kept
+        if self.dt().to_bits() != dt.to_bits() {
+            self.params.time_step = TimeStep::Fixed(dt);
+        }
         self.predicted_velocity = d.get()?;
         self.predicted_angular_velocity = d.get()?;
         self.previous_force = d.get()?;
