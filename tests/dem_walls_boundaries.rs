@@ -24,12 +24,12 @@ fn sphere_on_triangulated_plane_feels_the_analytic_plane_force() {
     let n = 40;
     let h = 1e-4; // triangles smaller than the sphere: many edges and vertices crossed
     let heights = vec![0.0; (n + 1) * (n + 1)];
-    let hf = HeightField::new(n + 1, n + 1, [h, h], [-0.5 * n as f64 * h; 2], heights).unwrap();
-    let mesh = TriangleMesh::new(&hf.triangles()).unwrap();
+    let hf = WallHeightMap::new(n + 1, n + 1, [h, h], [-0.5 * n as f64 * h; 2], heights).unwrap();
+    let mesh = WallMesh::new(&hf.triangles()).unwrap();
     let shapes = [
         WallShape::Plane(PlaneWall::new([0.0; 3], [0.0, 0.0, 1.0]).unwrap()),
         WallShape::Mesh(mesh),
-        WallShape::HeightField(hf),
+        WallShape::HeightMap(hf),
     ];
     let domain = Domain::open([-0.01; 3], [0.01; 3]).unwrap();
     let mut systems: Vec<DemSystem> = shapes
@@ -99,11 +99,10 @@ fn sphere_in_height_field_valley_is_held_by_two_faces() {
             heights.push(x.abs()); // 45 degree valley along y
         }
     }
-    let hf = HeightField::new(nx, nx, [dx, dx], [-10.0 * dx; 2], heights).unwrap();
+    let hf = WallHeightMap::new(nx, nx, [dx, dx], [-10.0 * dx; 2], heights).unwrap();
     let domain = Domain::open([-0.01; 3], [0.01; 3]).unwrap();
     let mut s = system(sand(), [0.0, 0.0, -9.81], domain);
-    s.add_wall(Wall::new(WallShape::HeightField(hf), 0))
-        .unwrap();
+    s.add_wall(Wall::new(WallShape::HeightMap(hf), 0)).unwrap();
     // touching both faces: centre at height r sqrt(2) above the valley line
     s.add_particle(ParticleInit::at([0.0, 0.0, r * 2f64.sqrt()], r, 0))
         .unwrap();

@@ -1,5 +1,6 @@
-//! Materials and the per-pair interaction coefficients derived from them,
-//! exactly as LIGGGHTS-PUBLIC 3.8 (`global_properties.cpp`, `normal_model_hertz.h`).
+//! Materials and the per-pair interaction coefficients derived from them: the effective
+//! moduli of Hertz-Mindlin contact and the damping parameter from the coefficient of
+//! restitution (the definitions of the LIGGGHTS user documentation, `pair_style gran`).
 
 use crate::{Error, Result};
 
@@ -33,7 +34,7 @@ impl Material {
         })
     }
 
-    /// Shear modulus G = E / (2 (1 + nu)) [Pa] (as in LIGGGHTS' fix_check_timestep_gran).
+    /// Shear modulus G = E / (2 (1 + nu)) [Pa] (isotropic elasticity).
     pub fn shear_modulus(&self) -> f64 {
         self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
     }
@@ -80,11 +81,11 @@ impl Interaction {
 /// Coefficients of one material pair, precomputed once.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairCoefficients {
-    /// Y* = 1/((1-nu1^2)/E1 + (1-nu2^2)/E2) [Pa] (LIGGGHTS Yeff).
+    /// Y* = 1/((1-nu1^2)/E1 + (1-nu2^2)/E2) [Pa] (Hertz contact of two elastic spheres).
     pub youngs_effective: f64,
-    /// G* = 1/(2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2) [Pa] (LIGGGHTS Geff).
+    /// G* = 1/(2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2) [Pa] (Mindlin 1949).
     pub shear_effective: f64,
-    /// beta = ln e / sqrt(ln^2 e + pi^2) (LIGGGHTS betaeff), <= 0.
+    /// beta = ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992; LIGGGHTS user documentation), <= 0.
     pub beta: f64,
     pub friction: f64,
     pub rolling_friction: f64,
@@ -109,7 +110,7 @@ impl PairCoefficients {
             1.0 / (2.0 * (2.0 - n1) * (1.0 + n1) / e1 + 2.0 * (2.0 - n2) * (1.0 + n2) / e2);
         let log_e = interaction.restitution.ln();
         let beta = log_e / (log_e * log_e + std::f64::consts::PI * std::f64::consts::PI).sqrt();
-        // normal_model_hertz.h: gamma = -2 sqrt(5/6) beta sqrt(S m*)
+        // Hertz damping gamma = -2 sqrt(5/6) beta sqrt(S m*) (LIGGGHTS user documentation)
         let damping = -2.0 * (5.0f64 / 6.0).sqrt() * beta;
         Self {
             youngs_effective,

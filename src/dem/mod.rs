@@ -19,7 +19,7 @@
 //! scene); the default [`DampingVelocity::Predicted`] keeps the realised restitution
 //! within 0.1 % at the default time step (see the dem-contact benchmark).
 //!
-//! Walls: [`PlaneWall`], [`TriangleMesh`] (from `&[[[f64; 3]; 3]]`), [`HeightField`]
+//! Walls: [`PlaneWall`], [`WallMesh`] (from `&[[[f64; 3]; 3]]`), [`WallHeightMap`]
 //! (regular grid, fast cell lookup), each with a material and a prescribed velocity.
 //!
 //! ```no_run
@@ -56,4 +56,4 @@ pub use parameters::{DampingVelocity, DemParameters, TimeStep};
 pub use particles::{ParticleInit, Particles};
 pub use state::{DemSystem, StageTimers};
 pub use timestep::{hertz_time, rayleigh_time, TimeStepLimits};
-pub use walls::{HeightField, PlaneWall, TriangleMesh, Wall, WallShape};
+pub use walls::{PlaneWall, Wall, WallGeometry, WallHeightMap, WallMesh, WallShape};

@@ -4,7 +4,7 @@
 //! `DemParameters { time_step: TimeStep::Fixed(1e-6), ..Default::default() }`, and pass
 //! it to [`crate::dem::DemSystem::new`], which validates it.
 
-use super::contact::{ContactModel, RollingResistance};
+use super::contact::{ContactLaw, ContactModel, RollingResistance};
 use crate::{Error, Result};
 
 /// How the time step is chosen.
@@ -40,7 +40,8 @@ pub struct DemParameters {
     pub time_step: TimeStep,
     /// Largest allowed dt as a fraction of the Rayleigh time. Default 0.2 (seed section 7.2.2).
     pub rayleigh_fraction: f64,
-    /// Largest allowed dt as a fraction of the Hertz time. Default 0.02: the seed (section
+    /// Largest allowed dt as a fraction of the contact law's impact duration (the Hertz time
+    /// for Hertz-Mindlin, [`crate::dem::contact::ContactLaw::contact_time`]). Default 0.02: the seed (section
     /// 7.2.2) used 5 %; at 2 % the realised restitution is within 0.1 % of the requested
     /// one for every e >= 0.051 with the default damping scheme (dem-contact benchmark).
     pub hertz_fraction: f64,
@@ -115,14 +116,7 @@ impl DemParameters {
         if let TimeStep::Fixed(dt) = self.time_step {
             crate::error::require_positive("dem.time_step", dt)?;
         }
-        if let ContactModel::LinearSpringDashpot {
-            normal_stiffness,
-            tangential_stiffness,
-        } = self.contact_model
-        {
-            crate::error::require_positive("dem.normal_stiffness", normal_stiffness)?;
-            crate::error::require_positive("dem.tangential_stiffness", tangential_stiffness)?;
-        }
+        self.contact_model.validate()?;
         Ok(())
     }
 }

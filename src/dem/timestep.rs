@@ -2,8 +2,8 @@
 
 use super::material::Material;
 
-/// Rayleigh wave time T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) [s] (seed eq 3.6;
-/// LIGGGHTS fix_check_timestep_gran with G = E / (2 (1 + nu))).
+/// Rayleigh wave time T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) [s] (seed eq 3.6,
+/// with G = E / (2 (1 + nu))).
 pub fn rayleigh_time(radius: f64, material: &Material) -> f64 {
     std::f64::consts::PI * radius * (material.density / material.shear_modulus()).sqrt()
         / (0.1631 * material.poisson_ratio + 0.8766)
@@ -28,8 +28,9 @@ pub fn hertz_time(
 pub struct TimeStepLimits {
     /// Smallest Rayleigh time over all particles [s].
     pub rayleigh: f64,
-    /// Smallest Hertz time over particle pairs and particle-wall contacts at the
-    /// characteristic impact speed [s] (infinite when nothing moves).
+    /// Smallest impact duration of the contact law over particle pairs and particle-wall
+    /// contacts [s]: the Hertz time at the characteristic impact speed for Hertz-Mindlin
+    /// (infinite when nothing moves), the damped half-period for the linear spring-dashpot.
     pub hertz: f64,
     /// The impact speed used for `hertz` [m/s].
     pub impact_speed: f64,

@@ -11,7 +11,7 @@ use super::schema::{
 use crate::coupling::unresolved::UnresolvedCoupling;
 use crate::dem::{
     self, Boundary, DemParameters, DemSystem, Interaction, MaterialTable, ParticleInit, PlaneWall,
-    RollingResistance, TriangleMesh, WallShape,
+    RollingResistance, WallMesh, WallShape,
 };
 use crate::fluid::{self, FaceBc, FluidSolver, Grid, MeanVelocityForcing};
 use crate::surface;
@@ -203,6 +203,26 @@ pub fn characteristic_impact_speed(scene: &Scene) -> f64 {
     speed
 }
 
+/// The contact law of a scene's `[dem]` section (Hertz-Mindlin without one); the linear
+/// spring-dashpot's tangential stiffness defaults to 2/7 of the normal one (equal normal
+/// and tangential oscillation periods of a sphere, as in Silbert et al. 2001, PRE 64 051302).
+pub fn contact_model(scene: &Scene) -> dem::ContactModel {
+    match scene.dem {
+        Some(super::schema::Dem {
+            contact_model: super::schema::ContactModelName::LinearSpringDashpot,
+            normal_stiffness,
+            tangential_stiffness,
+        }) => {
+            let kn = normal_stiffness.unwrap_or(f64::NAN); // required by validation
+            dem::ContactModel::LinearSpringDashpot {
+                normal_stiffness: kn,
+                tangential_stiffness: tangential_stiffness.unwrap_or(2.0 / 7.0 * kn),
+            }
+        }
+        _ => dem::ContactModel::HertzMindlin,
+    }
+}
+
 /// The DEM parameters a scene asks for.
 pub fn dem_parameters(scene: &Scene) -> DemParameters {
     let rolling = if scene.materials.iter().any(|m| m.rolling_friction > 0.0) {
@@ -212,6 +232,7 @@ pub fn dem_parameters(scene: &Scene) -> DemParameters {
     };
     DemParameters {
         gravity: scene.gravity,
+        contact_model: contact_model(scene),
         rolling_resistance: rolling,
         time_step: match scene.time.dem_dt {
             TimeStep::Fixed(dt) => dem::TimeStep::Fixed(dt),
@@ -282,7 +303,7 @@ fn stl_wall_mesh(
     path: &str,
     scale: f64,
     translation: [f64; 3],
-) -> Result<TriangleMesh> {
+) -> Result<WallMesh> {
     let full: PathBuf = scene_dir.join(path);
     let field = format!("{file}: walls[{k}].path");
     let allowed = "a readable STL file (binary or ASCII) with at least one triangle of non-zero area and finite coordinates (path relative to the scene file)";
@@ -322,7 +343,7 @@ fn stl_wall_mesh(
             ),
         ));
     }
-    let mesh = TriangleMesh::new(&placed).map_err(|e| {
+    let mesh = WallMesh::new(&placed).map_err(|e| {
         Error::invalid(
             &field,
             format!(
@@ -354,7 +375,7 @@ fn bounding_box(triangles: &[[[f64; 3]; 3]]) -> ([f64; 3], [f64; 3]) {
 /// DEM's height field is z(x, y) only). Along a periodic particle axis the triangles
 /// within one particle diameter of each face are copied across it, so a particle at
 /// the seam feels the wall's other end (the spectral surface is periodic).
-pub fn rough_fracture_dem_meshes(scene: &Scene, k: usize, file: &str) -> Result<[TriangleMesh; 2]> {
+pub fn rough_fracture_dem_meshes(scene: &Scene, k: usize, file: &str) -> Result<[WallMesh; 2]> {
     let Wall::RoughFracture {
         element_size,
         smoothing_passes,
@@ -379,9 +400,9 @@ pub fn rough_fracture_dem_meshes(scene: &Scene, k: usize, file: &str) -> Result<
         .iter()
         .map(|p| p.diameter.or(p.diameter_range.map(|r| r[1])).unwrap_or(0.0))
         .fold(0.0, f64::max);
-    let to_dem = |m: surface::TriangleMesh| -> Result<TriangleMesh> {
+    let to_dem = |m: surface::TriangleMesh| -> Result<WallMesh> {
         let soup = periodic_copies(m.triangle_soup(), scene, margin);
-        TriangleMesh::new(&soup).map_err(|e| in_field(file, &field, e))
+        WallMesh::new(&soup).map_err(|e| in_field(file, &field, e))
     };
     Ok([to_dem(lower)?, to_dem(upper)?])
 }

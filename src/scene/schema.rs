@@ -50,6 +50,9 @@ pub struct Scene {
     pub walls: Vec<Wall>,
     #[serde(default)]
     pub coupling: Coupling,
+    /// DEM settings (the contact law); absent = Hertz-Mindlin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dem: Option<Dem>,
     pub time: Time,
     #[serde(default)]
     pub output: Output,
@@ -328,6 +331,28 @@ pub enum VelocitySampling {
     #[default]
     Kernel,
     Smoothed,
+}
+
+/// The `[dem]` section: which contact law acts between particles and with walls.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dem {
+    /// "hertz-mindlin" (default) or "linear-spring-dashpot".
+    #[serde(default)]
+    pub contact_model: ContactModelName,
+    /// Linear spring-dashpot only: normal stiffness k_n [N/m], > 0 (required).
+    pub normal_stiffness: Option<f64>,
+    /// Linear spring-dashpot only: tangential stiffness k_t [N/m], > 0; default 2/7 k_n.
+    pub tangential_stiffness: Option<f64>,
+}
+
+/// The contact laws a scene can name (`crate::dem::ContactModel`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactModelName {
+    #[default]
+    HertzMindlin,
+    LinearSpringDashpot,
 }
 
 /// A DEM time step: automatic (from the Rayleigh/Hertz limits) or fixed [s].

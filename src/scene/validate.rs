@@ -62,6 +62,9 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
     }
     c.finite3("domain.origin", d.origin)?;
     c.finite3("gravity", scene.gravity)?;
+    if let Some(dem) = &scene.dem {
+        validate_dem(&c, dem)?;
+    }
 
     let mut names: Vec<&str> = Vec::new();
     for (k, m) in scene.materials.iter().enumerate() {
@@ -402,6 +405,42 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
     }
     if scene.output.every == 0 {
         return Err(c.err("output.every", 0, "an integer >= 1"));
+    }
+    Ok(())
+}
+
+/// The `[dem]` section: the stiffnesses belong to the linear spring-dashpot only, which
+/// needs its normal stiffness.
+fn validate_dem(c: &Checker, dem: &Dem) -> Result<()> {
+    match dem.contact_model {
+        ContactModelName::HertzMindlin => {
+            for (field, v) in [
+                ("dem.normal_stiffness", dem.normal_stiffness),
+                ("dem.tangential_stiffness", dem.tangential_stiffness),
+            ] {
+                if let Some(v) = v {
+                    return Err(c.err(
+                        field,
+                        v,
+                        "not set with contact_model = \"hertz-mindlin\" (its stiffness comes \
+                         from the materials); set contact_model = \"linear-spring-dashpot\"",
+                    ));
+                }
+            }
+        }
+        ContactModelName::LinearSpringDashpot => {
+            let Some(kn) = dem.normal_stiffness else {
+                return Err(c.err(
+                    "dem.normal_stiffness",
+                    "missing",
+                    "a finite value > 0 [N/m] (required by contact_model = \"linear-spring-dashpot\")",
+                ));
+            };
+            c.positive("dem.normal_stiffness", kn)?;
+            if let Some(kt) = dem.tangential_stiffness {
+                c.positive("dem.tangential_stiffness", kt)?;
+            }
+        }
     }
     Ok(())
 }

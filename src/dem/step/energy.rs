@@ -1,16 +1,16 @@
 //! Energy diagnostics: the kinetic energy of the particles and the elastic energy stored
 //! in the contacts.
 
-use crate::dem::contact::{self, ContactModel};
+use crate::dem::contact::ContactLaw;
 use crate::dem::state::DemSystem;
 use crate::dem::vec3::{dot, sub};
 use crate::dem::walls::ContactSet;
 
 impl DemSystem {
     /// Elastic energy stored in the particle-particle and particle-wall contacts at the
-    /// current positions [J]: normal Hertz (8/15) Y* sqrt(R*) delta^(5/2) (the integral of
-    /// k_n delta = (4/3) Y* sqrt(R* delta) delta), or (1/2) k delta^2 for the linear law, plus
-    /// (1/2) k_t |xi|^2 of the tangential springs.
+    /// current positions [J]: the normal spring's energy of the contact law
+    /// ([`crate::dem::contact::ContactLaw::normal_energy`]) plus (1/2) k_t |xi|^2 of the
+    /// tangential springs.
     pub fn elastic_energy(&self) -> f64 {
         let p = &self.particles;
         let model = self.params.contact_model;
@@ -22,15 +22,8 @@ impl DemSystem {
             if overlap <= 0.0 {
                 return 0.0;
             }
-            let (_, _, kt, _) = contact::stiffness_and_damping(&model, pair, overlap, r_eff, m_eff);
-            let normal = match model {
-                ContactModel::HertzMindlin => {
-                    8.0 / 15.0 * pair.youngs_effective * r_eff.sqrt() * overlap.powf(2.5)
-                }
-                ContactModel::LinearSpringDashpot {
-                    normal_stiffness, ..
-                } => 0.5 * normal_stiffness * overlap * overlap,
-            };
+            let (_, _, kt, _) = model.stiffness_and_damping(pair, overlap, r_eff, m_eff);
+            let normal = model.normal_energy(pair, overlap, r_eff);
             normal + 0.5 * kt * dot(xi, xi)
         };
         let nl = &self.neighbors;

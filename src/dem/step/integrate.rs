@@ -35,7 +35,7 @@ struct DriftContext {
 }
 
 impl DriftContext {
-    /// v += dt/2 F/m, w += dt/2 T/I, x += dt v (velocity Verlet, LIGGGHTS initial_integrate);
+    /// v += dt/2 F/m, w += dt/2 T/I, x += dt v (velocity Verlet, seed eqs 3.1-3.2);
     /// reflect; in predicted mode also v_pred = v(n+1/2) + dt/2 a(n+1) with a(n+1)
     /// extrapolated linearly from a(n) and a(n-1). `body` is (fixed, (dt/2)/m, (dt/2)/I).
     /// Adds to `flags`: left through a destroy boundary, a non-finite speed, and the speed
@@ -180,8 +180,8 @@ impl DemSystem {
         }
     }
 
-    /// The first half kick and drift of every particle (velocity Verlet, LIGGGHTS'
-    /// initial_integrate).
+    /// The first half kick and drift of every particle (velocity Verlet, seed eqs
+    /// 3.1-3.2).
     pub(super) fn first_half_and_drift(&mut self, dt: f64) -> DriftFlags {
         self.size_integration_buffers();
         let ctx = self.drift_context(dt);

@@ -5,7 +5,7 @@
 use crate::dem::parameters::DampingVelocity;
 use crate::dem::state::{DemSystem, PairOutput, WallEntry, WallSlot};
 use crate::dem::vec3::{dot, sub};
-use crate::dem::walls::{WallShape, MAX_WALL_CONTACTS};
+use crate::dem::walls::MAX_WALL_CONTACTS;
 use crate::Result;
 
 /// Near-list gap (see `neighbor.rs`) as a fraction of the Verlet skin: a narrow gap keeps
@@ -61,10 +61,7 @@ impl DemSystem {
         let skin = self.neighbors.skin;
         let p = &self.particles;
         for (w, list) in self.walls.iter().zip(self.wall_lists.iter_mut()) {
-            let capacity = match w.shape {
-                WallShape::Plane(_) => 1,
-                _ => MAX_WALL_CONTACTS,
-            };
+            let capacity = w.shape.contact_capacity();
             let mut old = std::mem::take(&mut list.entries);
             let old_slots = std::mem::take(&mut list.slots);
             let old_capacity = list.capacity.max(1);

@@ -93,7 +93,7 @@ fn pair_chunk<const PREDICT: bool>(inputs: &PairInputs, task: PairTask) {
             let radsum = ri + radius[j];
             if rsq >= radsum * radsum || (fixed[i] && fixed[j]) {
                 if pair.touching {
-                    // separated: reset the history (LIGGGHTS pair_gran)
+                    // separated: the contact ends, its tangential history is reset
                     histories[local] = [0.0; 3];
                     entries[local].touching = false;
                     pair.touching = false;
@@ -111,7 +111,7 @@ fn pair_chunk<const PREDICT: bool>(inputs: &PairInputs, task: PairTask) {
             let r = rsq.sqrt();
             let normal = scale(delta, 1.0 / r);
             let overlap = radsum - r;
-            // surface_model_default.h: contact arms cr = r - delta/2 for both partners
+            // contact point in the middle of the overlap: arms cr = r - delta/2 for both partners
             let cri = ri - 0.5 * overlap;
             let crj = radius[j] - 0.5 * overlap;
             let effective_mass = if fixed[j] {

@@ -1,10 +1,11 @@
 //! The time-step guard: the Rayleigh and Hertz time scales of the current state (seed
 //! eqs 3.5, 3.6) and the largest allowed step; in auto mode it sets the step.
 
+use crate::dem::contact::ContactLaw;
 use crate::dem::parameters::TimeStep;
 use crate::dem::particles::ParticleInit;
 use crate::dem::state::DemSystem;
-use crate::dem::timestep::{hertz_time, rayleigh_time, TimeStepLimits};
+use crate::dem::timestep::{rayleigh_time, TimeStepLimits};
 use crate::dem::vec3::dot;
 use crate::{Error, Result};
 
@@ -44,32 +45,32 @@ impl DemSystem {
             v_max2 = v_max2.max(dot(w.velocity, w.velocity));
         }
         let impact_speed = self.params.impact_speed.max(2.0 * v_max2.sqrt());
+        // the contact law's duration of a binary impact (T_Hertz for Hertz-Mindlin, infinite
+        // when nothing moves; the damped half-period for the linear spring-dashpot); the
+        // smallest comes from the smallest particle of each material
+        let law = self.params.contact_model;
         let mut hertz = f64::INFINITY;
-        if impact_speed > 0.0 {
-            // the smallest Hertz time comes from the smallest particle of each material
-            let mut smallest: Vec<Option<usize>> = vec![None; self.materials.len()];
-            for i in 0..p.len() {
-                let s = &mut smallest[p.material[i] as usize];
-                if s.is_none_or(|k| p.radius[i] < p.radius[k]) {
-                    *s = Some(i);
+        let mut smallest: Vec<Option<usize>> = vec![None; self.materials.len()];
+        for i in 0..p.len() {
+            let s = &mut smallest[p.material[i] as usize];
+            if s.is_none_or(|k| p.radius[i] < p.radius[k]) {
+                *s = Some(i);
+            }
+        }
+        for (mat, s) in smallest.iter().enumerate() {
+            let Some(i) = *s else { continue };
+            let (r, m) = (p.radius[i], p.mass[i]);
+            for (other, s_other) in smallest.iter().enumerate() {
+                if s_other.is_some() {
+                    // two equal spheres: R* = r/2, m* = m/2
+                    let pair = self.materials.pair(mat as u16, other as u16);
+                    hertz = hertz.min(law.contact_time(pair, r / 2.0, m / 2.0, impact_speed));
                 }
             }
-            for (mat, s) in smallest.iter().enumerate() {
-                let Some(i) = *s else { continue };
-                let (r, m) = (p.radius[i], p.mass[i]);
-                for (other, s_other) in smallest.iter().enumerate() {
-                    if s_other.is_some() {
-                        let y = self
-                            .materials
-                            .pair(mat as u16, other as u16)
-                            .youngs_effective;
-                        hertz = hertz.min(hertz_time(m / 2.0, r / 2.0, y, impact_speed));
-                    }
-                }
-                for w in &self.walls {
-                    let y = self.materials.pair(mat as u16, w.material).youngs_effective;
-                    hertz = hertz.min(hertz_time(m, r, y, impact_speed));
-                }
+            for w in &self.walls {
+                // a wall: R* = r, m* = m
+                let pair = self.materials.pair(mat as u16, w.material);
+                hertz = hertz.min(law.contact_time(pair, r, m, impact_speed));
             }
         }
         let max_dt =
@@ -103,12 +104,13 @@ impl DemSystem {
                         "dem.time_step",
                         format!("{dt:e} s"),
                         format!(
-                            "<= {:e} s = min({} x T_Rayleigh = {} x {:e} s, {} x T_Hertz = {} x {:e} s at impact speed {:e} m/s)",
+                            "<= {:e} s = min({} x T_Rayleigh = {} x {:e} s, {} x {} = {} x {:e} s at impact speed {:e} m/s)",
                             limits.max_dt,
                             self.params.rayleigh_fraction,
                             self.params.rayleigh_fraction,
                             limits.rayleigh,
                             self.params.hertz_fraction,
+                            self.params.contact_model.contact_time_name(),
                             self.params.hertz_fraction,
                             limits.hertz,
                             limits.impact_speed

@@ -108,7 +108,8 @@ impl DemSystem {
                         }
                     }
                     let overlap = ri - sc.distance;
-                    // surface_model_default.h (wall): cr = r - delta/2, w_r = cr w / distance
+                    // contact point in the middle of the overlap: arm cr = r - delta/2; rolling
+                    // rotation w cr / distance
                     let cr = ri - 0.5 * overlap;
                     let relative_velocity = sub(velocity[i], w.velocity);
                     let rotation_velocity = scale(omega[i], cr);

@@ -1,11 +1,23 @@
-//! Walls: analytic planes, triangle meshes and regular height fields. A wall may move
-//! with a prescribed translational velocity; its material enters the contact law
-//! like a particle's (LIGGGHTS wall/gran: R* = r, m* = m).
+//! Wall geometries as a family, one file each behind [`WallGeometry`] (contacts of a
+//! sphere and a cheap bounding distance): [`PlaneWall`] (`plane.rs`), [`WallMesh`]
+//! (`mesh.rs`, arbitrary triangles), [`WallHeightMap`] (`height_map.rs`, a regular grid);
+//! the two triangulated ones share the contact rules of `triangle.rs`. [`WallShape`] is
+//! the one list of them. A [`Wall`] is a shape with a material and a prescribed
+//! translational velocity; its material enters the contact law like a particle's with
+//! R* = r, m* = m.
+//!
+//! Adding a geometry: a new file implementing [`WallGeometry`], and one variant of
+//! [`WallShape`] with its arm in `impl WallGeometry for WallShape` (a wall reaching more
+//! than one contact at a time gets [`MAX_WALL_CONTACTS`] history slots, see
+//! [`WallShape::contact_capacity`]).
 
+pub mod height_map;
 pub mod mesh;
 pub mod plane;
+mod triangle;
 
-pub use mesh::{HeightField, TriangleMesh};
+pub use height_map::WallHeightMap;
+pub use mesh::WallMesh;
 pub use plane::PlaneWall;
 
 use super::vec3::add;
@@ -45,12 +57,53 @@ impl ContactSet {
     }
 }
 
-/// The geometry of a wall.
+/// The geometry of a wall surface, in the wall's own frame (at zero displacement).
+pub trait WallGeometry {
+    /// Contacts of a sphere centred at `x` within `reach` of the surface, pushed to `out`.
+    fn contacts(&self, x: [f64; 3], reach: f64, out: &mut ContactSet);
+    /// A cheap lower bound of the distance from `x` to the surface (a bounding box's
+    /// distance; a plane's own distance), for the neighbour lists.
+    fn bounding_box_distance(&self, x: [f64; 3]) -> f64;
+}
+
+/// The one list of wall geometries.
 #[derive(Debug, Clone)]
 pub enum WallShape {
     Plane(PlaneWall),
-    Mesh(TriangleMesh),
-    HeightField(HeightField),
+    Mesh(WallMesh),
+    HeightMap(WallHeightMap),
+}
+
+impl WallShape {
+    /// Contact history slots per particle near this wall: 1 for a plane (one contact at
+    /// most), [`MAX_WALL_CONTACTS`] for the triangulated walls.
+    pub fn contact_capacity(&self) -> usize {
+        match self {
+            WallShape::Plane(_) => 1,
+            _ => MAX_WALL_CONTACTS,
+        }
+    }
+}
+
+/// Static dispatch to the geometry (the one `match` over the list).
+impl WallGeometry for WallShape {
+    #[inline]
+    fn contacts(&self, x: [f64; 3], reach: f64, out: &mut ContactSet) {
+        match self {
+            WallShape::Plane(p) => p.contacts(x, reach, out),
+            WallShape::Mesh(m) => m.contacts(x, reach, out),
+            WallShape::HeightMap(h) => h.contacts(x, reach, out),
+        }
+    }
+
+    #[inline]
+    fn bounding_box_distance(&self, x: [f64; 3]) -> f64 {
+        match self {
+            WallShape::Plane(p) => WallGeometry::bounding_box_distance(p, x),
+            WallShape::Mesh(m) => m.bounding_box_distance(x),
+            WallShape::HeightMap(h) => h.bounding_box_distance(x),
+        }
+    }
 }
 
 /// A wall with its material and prescribed motion.
@@ -85,11 +138,7 @@ impl Wall {
     pub fn contacts(&self, x: [f64; 3], reach: f64, out: &mut ContactSet) {
         out.len = 0;
         let local = super::vec3::sub(x, self.displacement);
-        match &self.shape {
-            WallShape::Plane(p) => p.contacts(local, reach, out),
-            WallShape::Mesh(m) => m.contacts(local, reach, out),
-            WallShape::HeightField(h) => h.contacts(local, reach, out),
-        }
+        self.shape.contacts(local, reach, out);
         for c in &mut out.items[..out.len] {
             c.point = add(c.point, self.displacement);
         }
@@ -99,10 +148,6 @@ impl Wall {
     #[inline]
     pub fn is_near(&self, x: [f64; 3], reach: f64) -> bool {
         let local = super::vec3::sub(x, self.displacement);
-        match &self.shape {
-            WallShape::Plane(p) => p.distance(local) < reach,
-            WallShape::Mesh(m) => m.bounding_box_distance(local) < reach,
-            WallShape::HeightField(h) => h.bounding_box_distance(local) < reach,
-        }
+        self.shape.bounding_box_distance(local) < reach
     }
 }

@@ -1,7 +1,7 @@
-//! An infinite plane wall, two-sided like LIGGGHTS' primitive `xplane` / `yplane` / `zplane`
-//! (primitive_wall_definitions.h: the contact normal points from the plane to the sphere).
+//! An infinite plane wall, two-sided like the LIGGGHTS user documentation's `xplane` /
+//! `yplane` / `zplane` primitives: the contact normal points from the plane to the sphere.
 
-use super::{ContactSet, SurfaceContact};
+use super::{ContactSet, SurfaceContact, WallGeometry};
 use crate::dem::vec3::{dot, norm, scale, sub};
 use crate::{Error, Result};
 
@@ -52,5 +52,17 @@ impl PlaneWall {
                 distance,
             });
         }
+    }
+}
+
+impl WallGeometry for PlaneWall {
+    #[inline]
+    fn contacts(&self, x: [f64; 3], reach: f64, out: &mut ContactSet) {
+        PlaneWall::contacts(self, x, reach, out)
+    }
+    /// The plane's own distance (it has no bounding box).
+    #[inline]
+    fn bounding_box_distance(&self, x: [f64; 3]) -> f64 {
+        self.distance(x)
     }
 }
