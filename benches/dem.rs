@@ -80,12 +80,12 @@ fn lattice_main(args: &[String]) {
         _ => DampingVelocity::HalfStep,
     };
     let mut sys = lattice_scene(nx, ny, nz, v0, damping);
-    let n = sys.particles.len();
+    let n = sys.particles().len();
     sys.step().unwrap(); // set-up (guard, first neighbour build, first forces)
     let start = Instant::now();
     sys.run(steps - 1).unwrap();
     let wall = start.elapsed().as_secs_f64();
-    let t = sys.timers;
+    let t = sys.timers();
     println!(
         "PROPPANT N={n} steps={steps} threads={} wall_s={wall:.4} ns_per_particle_step={:.2}",
         rayon::current_num_threads(),
@@ -105,8 +105,8 @@ fn lattice_main(args: &[String]) {
     );
     println!(
         "FINAL KE_trans = {:.6e} J, KE_rot = {:.6e} J, pair contacts = {}",
-        sys.particles.kinetic_energy_translational(),
-        sys.particles.kinetic_energy_rotational(),
+        sys.particles().kinetic_energy_translational(),
+        sys.particles().kinetic_energy_rotational(),
         sys.pair_contact_count()
     );
 }

@@ -79,7 +79,7 @@ fn coupled_step(c: &mut Criterion) {
         for _ in 0..20 {
             sim.step().unwrap(); // past the start-up
         }
-        let n = sim.dem.particles.len();
+        let n = sim.dem.particles().len();
         let steps = controls.dem_steps_per_cfd_step;
         group.throughput(Throughput::Elements((n * steps) as u64));
         group.bench_function(BenchmarkId::new("step", model.label()), |b| {

@@ -265,11 +265,11 @@ proptest::proptest! {
             .with_velocity([vx, vy, -approach]).with_angular_velocity(w)).unwrap();
         sys.add_particle(ParticleInit::at([0.001 + lateral, 0.0002, -sep], r2, 0)
             .with_velocity([0.0, 0.0, approach]).with_angular_velocity([w[2], -w[0], w[1]])).unwrap();
-        let p0 = sys.particles.linear_momentum();
-        let l0 = sys.particles.angular_momentum();
-        let scale_p: f64 = (0..2).map(|i| sys.particles.mass[i] * (0..3).map(|d| sys.particles.velocity[i][d].powi(2)).sum::<f64>().sqrt()).sum();
+        let p0 = sys.particles().linear_momentum();
+        let l0 = sys.particles().angular_momentum();
+        let scale_p: f64 = (0..2).map(|i| sys.particles().mass[i] * (0..3).map(|d| sys.particles().velocity[i][d].powi(2)).sum::<f64>().sqrt()).sum();
         let scale_l: f64 = (0..2).map(|i| {
-            let p = &sys.particles;
+            let p = sys.particles();
             let mv = [p.velocity[i][0] * p.mass[i], p.velocity[i][1] * p.mass[i], p.velocity[i][2] * p.mass[i]];
             let x = p.position[i];
             let orb = [x[1]*mv[2]-x[2]*mv[1], x[2]*mv[0]-x[0]*mv[2], x[0]*mv[1]-x[1]*mv[0]];
@@ -281,8 +281,8 @@ proptest::proptest! {
             touched |= sys.pair_contact_count() > 0;
         }
         proptest::prop_assume!(touched);
-        let p1 = sys.particles.linear_momentum();
-        let l1 = sys.particles.angular_momentum();
+        let p1 = sys.particles().linear_momentum();
+        let l1 = sys.particles().angular_momentum();
         for d in 0..3 {
             proptest::prop_assert!((p1[d] - p0[d]).abs() <= 1e-12 * scale_p, "P[{}] {} -> {}", d, p0[d], p1[d]);
             proptest::prop_assert!((l1[d] - l0[d]).abs() <= 1e-10 * scale_l, "L[{}] {} -> {}", d, l0[d], l1[d]);
@@ -313,14 +313,14 @@ fn incline_acceleration(theta_deg: f64, mu: f64) -> f64 {
         .unwrap();
     let down = [-theta.cos(), 0.0, -theta.sin()]; // unit vector down the slope
     let along = |s: &DemSystem| {
-        let v = s.particles.velocity[0];
+        let v = s.particles().velocity[0];
         v[0] * down[0] + v[2] * down[2]
     };
     // settle the contact, then fit the velocity over a window
     sys.run(2000).unwrap();
-    let (t0, v0) = (sys.time, along(&sys));
+    let (t0, v0) = (sys.time(), along(&sys));
     sys.run(20000).unwrap();
-    let (t1, v1) = (sys.time, along(&sys));
+    let (t1, v1) = (sys.time(), along(&sys));
     (v1 - v0) / (t1 - t0)
 }
 
@@ -358,12 +358,12 @@ fn results_are_bit_identical_with_one_and_two_threads() {
             .unwrap();
         pool.install(|| {
             let mut sys = periodic_gas(3000, 0.5, 0.6, 11, 0.02);
-            sys.params.gravity = [0.0, 0.0, -9.81];
+            sys.params_mut().gravity = [0.0, 0.0, -9.81];
             sys.run(300).unwrap();
             (
-                sys.particles.position.clone(),
-                sys.particles.velocity.clone(),
-                sys.particles.angular_velocity.clone(),
+                sys.particles().position.clone(),
+                sys.particles().velocity.clone(),
+                sys.particles().angular_velocity.clone(),
             )
         })
     };
@@ -380,11 +380,11 @@ fn results_are_bit_identical_with_one_and_two_threads() {
 fn run_is_bit_identical_to_single_steps() {
     let state = |sys: &DemSystem| {
         (
-            sys.particles.position.clone(),
-            sys.particles.velocity.clone(),
-            sys.particles.angular_velocity.clone(),
-            sys.particles.force.clone(),
-            sys.removed_count,
+            sys.particles().position.clone(),
+            sys.particles().velocity.clone(),
+            sys.particles().angular_velocity.clone(),
+            sys.particles().force.clone(),
+            sys.removed_count(),
         )
     };
     for (damping, boundary) in [
@@ -395,18 +395,18 @@ fn run_is_bit_identical_to_single_steps() {
     ] {
         let make = || {
             let mut sys = periodic_gas(400, 0.5, 0.6, 5, 0.02);
-            sys.params.gravity = [0.0, 0.0, -9.81];
-            sys.params.damping_velocity = damping;
-            sys.params.guard_interval = 37;
-            sys.domain.boundary[2] = boundary;
+            sys.params_mut().gravity = [0.0, 0.0, -9.81];
+            sys.params_mut().damping_velocity = damping;
+            sys.params_mut().guard_interval = 37;
+            sys.domain_mut().boundary[2] = boundary;
             if boundary == Boundary::Destroy {
                 // the lowest particle, fast downwards: it leaves through the bottom
-                let lowest = (0..sys.particles.len())
+                let lowest = (0..sys.particles().len())
                     .min_by(|&a, &b| {
-                        sys.particles.position[a][2].total_cmp(&sys.particles.position[b][2])
+                        sys.particles().position[a][2].total_cmp(&sys.particles().position[b][2])
                     })
                     .unwrap();
-                sys.particles.velocity[lowest] = [0.0, 0.0, -40.0];
+                sys.particles_mut().velocity[lowest] = [0.0, 0.0, -40.0];
             }
             sys
         };
@@ -421,7 +421,7 @@ fn run_is_bit_identical_to_single_steps() {
             "run(150) differs from 150 steps ({damping:?}, {boundary:?})"
         );
         if boundary == Boundary::Destroy {
-            assert_eq!(fused.removed_count, 1, "the fast particle was destroyed");
+            assert_eq!(fused.removed_count(), 1, "the fast particle was destroyed");
         }
     }
 }
@@ -468,7 +468,7 @@ fn non_finite_force_stops_the_run_naming_particle_step_and_quantity() {
             .unwrap();
     }
     sys.run(5).unwrap();
-    sys.particles.external_force[1] = [0.0, f64::NAN, 0.0];
+    sys.particles_mut().external_force[1] = [0.0, f64::NAN, 0.0];
     let err = sys.step().unwrap_err().to_string();
     assert!(
         err.contains("force") && err.contains("id 1") && err.contains("step 6"),
@@ -493,7 +493,7 @@ fn non_finite_force_inside_a_fused_run_is_reported_as_a_force() {
                 .unwrap();
         }
         sys.run(5).unwrap();
-        sys.particles.external_force[1] = [0.0, f64::NAN, 0.0];
+        sys.particles_mut().external_force[1] = [0.0, f64::NAN, 0.0];
         let err = sys.run(4).unwrap_err().to_string();
         assert!(
             err.contains("force") && err.contains("id 1") && err.contains("step 6"),
@@ -520,14 +520,14 @@ fn external_force_hook_and_fixed_particles() {
             .fixed(),
     )
     .unwrap();
-    let m = sys.particles.mass[0];
-    sys.particles.external_force[0] = [m * 2.0, 0.0, 0.0]; // a = 2 m/s^2
-    sys.particles.external_force[1] = [1.0, 0.0, 0.0]; // ignored: fixed
+    let m = sys.particles().mass[0];
+    sys.particles_mut().external_force[0] = [m * 2.0, 0.0, 0.0]; // a = 2 m/s^2
+    sys.particles_mut().external_force[1] = [1.0, 0.0, 0.0]; // ignored: fixed
     sys.run(1000).unwrap();
-    let v = sys.particles.velocity[0][0];
+    let v = sys.particles().velocity[0][0];
     assert!((v - 2.0 * 1e-3).abs() < 1e-12, "{v}");
-    assert_eq!(sys.particles.velocity[1], [0.01, 0.0, 0.0]);
-    assert!((sys.particles.position[1][0] - (0.002 + 0.01 * 1e-3)).abs() < 1e-15);
+    assert_eq!(sys.particles().velocity[1], [0.01, 0.0, 0.0]);
+    assert!((sys.particles().position[1][0] - (0.002 + 0.01 * 1e-3)).abs() < 1e-15);
 }
 
 /// The force pass visits only the near list (pairs closer than a small gap at its build,
@@ -543,16 +543,16 @@ fn near_list_misses_no_contact_among_fast_particles() {
 
 fn near_list_check(damping: DampingVelocity) {
     let mut sys = periodic_gas(300, 0.5, 0.6, 5, 0.02);
-    sys.params.damping_velocity = damping;
+    sys.params_mut().damping_velocity = damping;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
-    for v in &mut sys.particles.velocity {
+    for v in &mut sys.particles_mut().velocity {
         *v = [0, 1, 2].map(|_| 4.0 * (rng.gen::<f64>() - 0.5));
     }
-    let side = sys.domain.extent()[0];
+    let side = sys.domain().extent()[0];
     let mut contacts_seen = 0;
     for _ in 0..400 {
         sys.step().unwrap();
-        let p = &sys.particles;
+        let p = sys.particles();
         let nl = sys.neighbor_list();
         let mut overlapping = 0;
         for i in 0..p.len() {
@@ -572,7 +572,7 @@ fn near_list_check(damping: DampingVelocity) {
                     assert!(
                         found,
                         "overlapping pair ({i}, {j}) not in contact at step {}",
-                        sys.step_count
+                        sys.step_count()
                     );
                 }
             }
@@ -584,7 +584,7 @@ fn near_list_check(damping: DampingVelocity) {
                 sys.pair_contact_count(),
                 overlapping,
                 "step {}",
-                sys.step_count
+                sys.step_count()
             );
         }
         contacts_seen += overlapping;

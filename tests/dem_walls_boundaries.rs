@@ -51,27 +51,27 @@ fn sphere_on_triangulated_plane_feels_the_analytic_plane_force() {
         for s in systems.iter_mut() {
             s.step().unwrap();
         }
-        let f0 = systems[0].particles.force[0];
-        let t0 = systems[0].particles.torque[0];
+        let f0 = systems[0].particles().force[0];
+        let t0 = systems[0].particles().torque[0];
         let scale = f0.iter().map(|c| c * c).sum::<f64>().sqrt();
         let tscale = t0.iter().map(|c| c * c).sum::<f64>().sqrt().max(1e-30);
-        if systems[0].particles.position[0][2] < r {
+        if systems[0].particles().position[0][2] < r {
             steps_in_contact += 1;
         }
         for s in &systems[1..] {
             for d in 0..3 {
-                let df = (s.particles.force[0][d] - f0[d]).abs();
+                let df = (s.particles().force[0][d] - f0[d]).abs();
                 assert!(
                     df <= 1e-9 * scale,
                     "force {:?} vs plane {:?}",
-                    s.particles.force[0],
+                    s.particles().force[0],
                     f0
                 );
-                let dt = (s.particles.torque[0][d] - t0[d]).abs();
+                let dt = (s.particles().torque[0][d] - t0[d]).abs();
                 assert!(
                     dt <= 1e-9 * tscale.max(1e-9 * scale * r),
                     "torque {:?} vs {:?}",
-                    s.particles.torque[0],
+                    s.particles().torque[0],
                     t0
                 );
             }
@@ -82,7 +82,7 @@ fn sphere_on_triangulated_plane_feels_the_analytic_plane_force() {
         "the sphere must roll on the surface ({steps_in_contact})"
     );
     // it crossed many triangles
-    let x = systems[1].particles.position[0];
+    let x = systems[1].particles().position[0];
     assert!(x[0] > -1.2e-3 + 10.0 * h, "{x:?}");
 }
 
@@ -107,7 +107,7 @@ fn sphere_in_height_field_valley_is_held_by_two_faces() {
     s.add_particle(ParticleInit::at([0.0, 0.0, r * 2f64.sqrt()], r, 0))
         .unwrap();
     s.run(20000).unwrap();
-    let p = &s.particles;
+    let p = s.particles();
     let m = p.mass[0];
     assert!(
         p.position[0][0].abs() < 1e-9,
@@ -136,10 +136,10 @@ fn moving_wall_pushes_a_particle() {
     s.add_particle(ParticleInit::at([2.0 * r, 0.0, 0.0], r, 0))
         .unwrap();
     s.run(4000).unwrap();
-    let v = s.particles.velocity[0][0];
+    let v = s.particles().velocity[0][0];
     // elastic-ish rebound from a wall moving at 0.05 m/s: v = (1 + e) 0.05 with e = 0.5
     assert!((v - 0.075).abs() / 0.075 < 1e-3, "{v}");
-    assert!((s.walls[0].displacement[0] - 0.05 * s.time).abs() < 1e-12);
+    assert!((s.walls()[0].displacement[0] - 0.05 * s.time()).abs() < 1e-12);
 }
 
 #[test]
@@ -159,13 +159,13 @@ fn periodic_boundary_wraps_and_interacts_across() {
     .unwrap();
     s.run(3000).unwrap();
     // they collided through the boundary and separated with e = 0.5
-    let v0 = s.particles.velocity[0][0];
-    let v1 = s.particles.velocity[1][0];
+    let v0 = s.particles().velocity[0][0];
+    let v1 = s.particles().velocity[1][0];
     assert!(
         (v0 - 0.05).abs() < 1e-3 && (v1 + 0.05).abs() < 1e-3,
         "{v0} {v1}"
     );
-    for x in &s.particles.position {
+    for x in &s.particles().position {
         assert!(x[0] >= -0.5 * r && x[0] <= l + 0.5 * r);
     }
 }
@@ -188,13 +188,13 @@ fn reflect_and_destroy_boundaries() {
         .add_particle(ParticleInit::at([0.003, 0.003, 0.003], r, 0).with_velocity([0.0, 0.5, 0.0]))
         .unwrap();
     s.run(5000).unwrap();
-    assert_eq!(s.removed_count, 1);
-    assert_eq!(s.particles.len(), 1);
-    assert_eq!(s.particles.id, vec![kept]);
-    assert!(s.particles.index_of(gone).is_none());
-    assert!(s.particles.velocity[0][0] > 0.0, "reflected");
-    assert!(s.particles.position[0][0] >= 0.0);
-    assert_eq!(s.particles.external_force.len(), 1);
+    assert_eq!(s.removed_count(), 1);
+    assert_eq!(s.particles().len(), 1);
+    assert_eq!(s.particles().id, vec![kept]);
+    assert!(s.particles().index_of(gone).is_none());
+    assert!(s.particles().velocity[0][0] > 0.0, "reflected");
+    assert!(s.particles().position[0][0] >= 0.0);
+    assert_eq!(s.particles().external_force.len(), 1);
 }
 
 #[test]
@@ -218,11 +218,11 @@ fn factory_inserts_without_overlap_up_to_target_fraction() {
     );
     s.add_factory(f).unwrap();
     s.run(200).unwrap();
-    let fraction = s.factories[0].volume_fraction(&s.particles);
-    assert!(s.factories[0].inserted > 20);
+    let fraction = s.factories()[0].volume_fraction(s.particles());
+    assert!(s.factories()[0].inserted > 20);
     // inserted up to the target (particles fall out of the region meanwhile)
     assert!(fraction <= 0.1 + 0.02, "{fraction}");
-    let p = &s.particles;
+    let p = s.particles();
     for i in 0..p.len() {
         for j in i + 1..p.len() {
             let d: f64 = (0..3)
@@ -268,16 +268,16 @@ fn stiff_and_extreme_cases_are_stable_or_refused() {
             .unwrap(); // overlap 1 % of r
         s.add_particle(ParticleInit::at([0.002, 0.0, 0.003], r, 0).with_velocity([0.0, 0.0, -2.0]))
             .unwrap();
-        s.params.impact_speed = 4.0;
+        s.params_mut().impact_speed = 4.0;
         s.step().unwrap();
         let e0 = s.kinetic_energy()
             + s.elastic_energy()
             + 9.81
                 * (0..3)
-                    .map(|i| s.particles.mass[i] * s.particles.position[i][2])
+                    .map(|i| s.particles().mass[i] * s.particles().position[i][2])
                     .sum::<f64>();
         s.run(20000).unwrap();
-        let p = &s.particles;
+        let p = s.particles();
         let e1 = s.kinetic_energy()
             + s.elastic_energy()
             + 9.81 * (0..3).map(|i| p.mass[i] * p.position[i][2]).sum::<f64>();

@@ -81,7 +81,7 @@ fn run(
     while t < t_end {
         step_with_dem(fluid, ib, dem, interval).unwrap();
         t += dt;
-        let p = &dem.particles.position;
+        let p = &dem.particles().position;
         for x in p {
             worst_wall = worst_wall.min(x[2] - R);
         }
@@ -99,8 +99,8 @@ fn run(
         "{interval} DEM steps of {:.3e} s per IB step; end positions {:?}, velocities {:?}; \
          smallest wall gap {worst_wall:.3e} m, pair gap {worst_pair:.3e} m",
         dem.dt(),
-        dem.particles.position,
-        dem.particles.velocity
+        dem.particles().position,
+        dem.particles().velocity
     );
     (worst_wall, worst_pair, touched)
 }
@@ -119,7 +119,7 @@ fn sphere_settles_onto_a_wall_and_comes_to_rest() {
     let mut ib = IbCoupling::new(&fluid);
     ib.gravity = G;
     let (worst_wall, _, _) = run(&mut fluid, &mut ib, &mut dem, 0.08);
-    let p = &dem.particles;
+    let p = dem.particles();
     assert!(worst_wall > -0.01 * R, "wall overlap {worst_wall:e} m");
     assert!(
         speed(p.velocity[0]) < 0.01 * 0.045,
@@ -149,7 +149,7 @@ fn sphere_lands_on_another_without_penetrating() {
     assert!(worst_wall > -0.01 * R, "wall overlap {worst_wall:e} m");
     assert!(worst_pair > -0.01 * R, "pair overlap {worst_pair:e} m");
     // The upper sphere is held above the wall by the lower one (it has not passed through).
-    let p = &dem.particles.position;
+    let p = &dem.particles().position;
     assert!(p[1][2] > p[0][2] + 0.5 * R, "{p:?}");
 }
 

@@ -56,7 +56,7 @@ fn error_of(from: &str, to: &str) -> String {
 fn the_base_scene_builds() {
     let s = Scene::from_toml_str(BASE, "base.toml").unwrap();
     let sim = build(&s, Path::new("base.toml")).unwrap();
-    assert_eq!(sim.dem.unwrap().walls.len(), 3);
+    assert_eq!(sim.dem.unwrap().walls().len(), 3);
 }
 
 #[test]

@@ -84,8 +84,8 @@ fn n_plus_restart_plus_n_equals_two_n_bit_for_bit() {
     assert_eq!(a.len(), b.len());
     assert!(a == b, "the restarted state differs from the straight run");
     let (pa, pb) = (
-        &straight.dem.as_ref().unwrap().particles,
-        &resumed.dem.as_ref().unwrap().particles,
+        &straight.dem.as_ref().unwrap().particles(),
+        &resumed.dem.as_ref().unwrap().particles(),
     );
     for i in 0..pa.len() {
         for d in 0..3 {
@@ -220,7 +220,7 @@ fn coupled_unresolved_restart_is_bit_identical() {
     let n = 30; // coupled steps of 100 DEM steps each
     let (straight, resumed, _) = straight_and_resumed("settling_unresolved.toml", n);
     assert_eq!(straight.steps(), 100 * 2 * n);
-    let v = straight.dem.as_ref().unwrap().particles.velocity[0][2];
+    let v = straight.dem.as_ref().unwrap().particles().velocity[0][2];
     assert!(v < 0.0, "the particle settles");
     assert!(straight.checkpoint().unwrap() == resumed.checkpoint().unwrap());
 }
@@ -230,7 +230,7 @@ fn coupled_resolved_restart_is_bit_identical() {
     let n = 4; // coupled steps of 10 DEM steps each
     let (straight, resumed, bytes) = straight_and_resumed("slot_conveyance_resolved.toml", n);
     assert_eq!(straight.steps(), 10 * 2 * n);
-    let v = straight.dem.as_ref().unwrap().particles.velocity[0][0];
+    let v = straight.dem.as_ref().unwrap().particles().velocity[0][0];
     assert!(v > 0.0, "the flow accelerates the particle: vx = {v}");
     assert!(straight.checkpoint().unwrap() == resumed.checkpoint().unwrap());
     // the recorded previous motions matter: forgetting them changes the continuation

@@ -73,13 +73,13 @@ fn a_particle_dropped_on_a_rough_fracture_face_rests_on_it() {
     let mut sim = build(&scene, Path::new("rough.toml")).unwrap();
     {
         let dem = sim.dem.as_ref().unwrap();
-        assert_eq!(dem.walls.len(), 2, "two fracture faces");
+        assert_eq!(dem.walls().len(), 2, "two fracture faces");
     }
     while sim.time() < scene.time.end {
         sim.step().unwrap();
     }
     let dem = sim.dem.as_ref().unwrap();
-    let p = &dem.particles;
+    let p = dem.particles();
     let (x, r, m) = (p.position[0], p.radius[0], p.mass[0]);
     let weight = m * 9.81;
     // contact force = total force - gravity (no external force in a DEM-only scene)
@@ -126,9 +126,9 @@ fn a_particle_crossing_the_periodic_seam_of_a_rough_face_stays_in_the_fracture()
     let mut sim = build(&scene, Path::new("seam.toml")).unwrap();
     let mut crossed = false;
     while sim.time() < scene.time.end {
-        let before = sim.dem.as_ref().unwrap().particles.position[0][2];
+        let before = sim.dem.as_ref().unwrap().particles().position[0][2];
         sim.step().unwrap();
-        let p = &sim.dem.as_ref().unwrap().particles;
+        let p = &sim.dem.as_ref().unwrap().particles();
         let (x, r) = (p.position[0], p.radius[0]);
         crossed |= (x[2] - before).abs() > 1e-3 || x[2] >= 2e-3;
         let z = x[2].rem_euclid(2e-3);
@@ -201,7 +201,7 @@ fn trajectory(sim: &mut Simulation) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     while sim.time() < sim.scene.time.end {
         sim.run_steps(50).unwrap();
-        let p = &sim.dem.as_ref().unwrap().particles;
+        let p = &sim.dem.as_ref().unwrap().particles();
         out.push((p.position[0][2], p.velocity[0][2]));
     }
     out
@@ -237,7 +237,7 @@ fn a_flat_stl_square_rebounds_like_the_plane() {
         let mut sim = build(&scene, &path).unwrap();
         let dem = sim.dem.as_ref().unwrap();
         assert!(matches!(
-            dem.walls[0].shape,
+            dem.walls()[0].shape,
             proppant::dem::WallShape::Mesh(ref m) if m.triangle_count() == 2
         ));
         let t = trajectory(&mut sim);

@@ -66,19 +66,19 @@ pub struct StageTimers {
 /// A DEM system: particles, materials, walls, domain and the step.
 #[derive(Debug, Clone)]
 pub struct DemSystem {
-    pub particles: Particles,
-    pub materials: MaterialTable,
-    pub walls: Vec<Wall>,
-    pub domain: Domain,
-    pub params: DemParameters,
-    pub factories: Vec<Factory>,
+    pub(in crate::dem) particles: Particles,
+    pub(in crate::dem) materials: MaterialTable,
+    pub(in crate::dem) walls: Vec<Wall>,
+    pub(in crate::dem) domain: Domain,
+    pub(in crate::dem) params: DemParameters,
+    pub(in crate::dem) factories: Vec<Factory>,
     /// Simulated time [s].
-    pub time: f64,
+    pub(in crate::dem) time: f64,
     /// Steps taken.
-    pub step_count: u64,
+    pub(in crate::dem) step_count: u64,
     /// Particles removed by destroy boundaries so far.
-    pub removed_count: u64,
-    pub timers: StageTimers,
+    pub(in crate::dem) removed_count: u64,
+    pub(in crate::dem) timers: StageTimers,
     pub(in crate::dem) neighbors: NeighborList,
     pub(in crate::dem) pair_output: Vec<PairOutput>,
     pub(in crate::dem) wall_lists: Vec<WallList>,
@@ -240,6 +240,84 @@ impl DemSystem {
         });
     }
 
+    /// The particles (read access; [`DemSystem::particles_mut`] to change their state).
+    #[inline]
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// The particles' state for a coupling or a set-up that sets velocities, external
+    /// forces or fixes particles (add and remove them with [`DemSystem::add_particle`] and
+    /// [`DemSystem::remove_particles`]; after moving them by hand call
+    /// [`DemSystem::rebuild_neighbors`]).
+    #[inline]
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
+    }
+
+    /// The materials and their pair coefficients.
+    pub fn materials(&self) -> &MaterialTable {
+        &self.materials
+    }
+
+    /// The walls, in the order they were added.
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+
+    /// The walls, to change their prescribed velocity (their shape and material are fixed
+    /// once added).
+    pub fn walls_mut(&mut self) -> &mut [Wall] {
+        &mut self.walls
+    }
+
+    /// The simulation box and its boundaries.
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    /// The parameters (change the time step with [`DemSystem::set_time_step`] or
+    /// [`DemSystem::fix_time_step`]).
+    pub fn params(&self) -> &DemParameters {
+        &self.params
+    }
+
+    /// The parameters, to change before the first step (a set-up that varies one knob of
+    /// a built system); the time step follows them ([`DemSystem::dt`] is derived).
+    pub fn params_mut(&mut self) -> &mut DemParameters {
+        &mut self.params
+    }
+
+    /// The domain, to change its boundaries before the first step.
+    pub fn domain_mut(&mut self) -> &mut Domain {
+        &mut self.domain
+    }
+
+    /// The insertion regions.
+    pub fn factories(&self) -> &[Factory] {
+        &self.factories
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step_count
+    }
+
+    /// Particles removed by destroy boundaries so far.
+    pub fn removed_count(&self) -> u64 {
+        self.removed_count
+    }
+
+    /// Wall-clock seconds spent in each stage so far.
+    pub fn timers(&self) -> &StageTimers {
+        &self.timers
+    }
+
     /// The time step in use [s], the one owner of it: the value of
     /// [`TimeStep::Fixed`], or in auto mode the limit of the last guard evaluation
     /// (0 before the first).
@@ -258,6 +336,16 @@ impl DemSystem {
             crate::error::require_positive("dem.time_step", dt)?;
         }
         self.params.time_step = time_step;
+        Ok(())
+    }
+
+    /// Change the largest step as a fraction of the contact law's impact duration
+    /// ([`DemParameters::hertz_fraction`]; checked by the guard from its next evaluation).
+    pub fn set_hertz_fraction(&mut self, fraction: f64) -> Result<()> {
+        if !(fraction.is_finite() && fraction > 0.0 && fraction <= 1.0) {
+            return Err(Error::invalid("dem.hertz_fraction", fraction, "(0, 1]"));
+        }
+        self.params.hertz_fraction = fraction;
         Ok(())
     }
 

@@ -635,7 +635,7 @@ pub fn build(scene: &Scene, file: &Path) -> Result<Simulation> {
     let mut report = BuildReport::default();
     let dem = build_dem(scene, &name, &scene_dir)?;
     if let Some(sys) = &dem {
-        report.particle_count = sys.particles.len();
+        report.particle_count = sys.particles().len();
         report.particle_bytes = particle_bytes(sys);
         report.has_dem = true;
     }
@@ -659,7 +659,7 @@ pub fn build(scene: &Scene, file: &Path) -> Result<Simulation> {
 
 /// Bytes held by the particle arrays (capacity, not length).
 fn particle_bytes(sys: &DemSystem) -> usize {
-    let p = &sys.particles;
+    let p = sys.particles();
     let v3 = std::mem::size_of::<[f64; 3]>();
     v3 * (p.position.capacity()
         + p.velocity.capacity()
@@ -705,7 +705,7 @@ impl Simulation {
     /// Simulated time [s] (the DEM's when there are particles).
     pub fn time(&self) -> f64 {
         match (&self.dem, &self.fluid) {
-            (Some(d), _) => d.time,
+            (Some(d), _) => d.time(),
             (None, Some(f)) => f.time,
             (None, None) => 0.0,
         }
@@ -714,7 +714,7 @@ impl Simulation {
     /// Steps taken: DEM steps with particles, CFD steps for a fluid-only scene.
     pub fn steps(&self) -> u64 {
         match (&self.dem, &self.fluid) {
-            (Some(d), _) => d.step_count,
+            (Some(d), _) => d.step_count(),
             (None, Some(f)) => f.steps,
             (None, None) => 0,
         }
@@ -866,7 +866,7 @@ impl Simulation {
         if has_dem {
             let mut sys = empty_dem(&sim.scene, source, &sim.scene_dir)?;
             sys.decode_state(&mut d)?;
-            sim.report.particle_count = sys.particles.len();
+            sim.report.particle_count = sys.particles().len();
             sim.report.particle_bytes = particle_bytes(&sys);
             sim.report.has_dem = true;
             sim.dem = Some(sys);
@@ -971,8 +971,8 @@ end = 0.01
         );
         let sim = build_text(&rough).unwrap();
         let dem = sim.dem.as_ref().unwrap();
-        assert_eq!(dem.walls.len(), 2, "the two faces of the fracture");
-        for w in &dem.walls {
+        assert_eq!(dem.walls().len(), 2, "the two faces of the fracture");
+        for w in dem.walls() {
             let WallShape::Mesh(m) = &w.shape else {
                 panic!("a rough-fracture face is a mesh wall")
             };

@@ -140,7 +140,7 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
         .parent()
         .unwrap_or(std::path::Path::new(""));
     let dem = build_dem(scene, file, scene_dir)?;
-    let particle_count = dem.as_ref().map_or(0, |d| d.particles.len());
+    let particle_count = dem.as_ref().map_or(0, |d| d.particles().len());
     let grid = match &scene.fluid {
         Some(fl) => Some(crate::fluid::Grid::covering(
             scene.domain.size,
@@ -233,8 +233,8 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
     if let Some(sys) = &dem {
         // the guard of crate::dem: Rayleigh (eq 3.6) and Hertz (eq 3.5) limits
         let limits = sys.time_step_limits();
-        let rf = sys.params.rayleigh_fraction;
-        let hf = sys.params.hertz_fraction;
+        let rf = sys.params().rayleigh_fraction;
+        let hf = sys.params().hertz_fraction;
         report.rayleigh_time = Derived::Value(limits.rayleigh);
         report.impact_speed = Derived::Value(limits.impact_speed);
         report.hertz_time = if limits.hertz.is_finite() {

@@ -74,7 +74,7 @@ pub fn couple(
             CouplingModel::ModelA => VolumeAveraging::ModelA,
             CouplingModel::ModelB => VolumeAveraging::ModelB,
         };
-        fluid.gravity = dem.params.gravity;
+        fluid.gravity = dem.params().gravity;
         dem.fix_time_step();
         return Ok(CoupledSimulation {
             fluid,
@@ -170,7 +170,7 @@ pub fn step_resolved(
     dem: &mut DemSystem,
     interval: usize,
 ) -> Result<()> {
-    let p = &dem.particles;
+    let p = dem.particles();
     resolved.last_velocity.clear();
     resolved.last_velocity.extend_from_slice(&p.velocity);
     resolved.last_angular_velocity.clear();

@@ -134,7 +134,7 @@ impl Outputs {
         if let Some(series) = &mut self.series {
             let mut row = vec![time, step as f64, sim.dt()];
             if let Some(dem) = &sim.dem {
-                let p = &dem.particles;
+                let p = dem.particles();
                 let n = p.len().max(1) as f64;
                 let mut mean = [0.0; 3];
                 for v in &p.velocity {
@@ -144,12 +144,12 @@ impl Outputs {
                 }
                 row.extend([
                     p.len() as f64,
-                    dem.removed_count as f64,
+                    dem.removed_count() as f64,
                     dem.kinetic_energy(),
                     mean[0],
                     mean[1],
                     mean[2],
-                    dem.step_count as f64,
+                    dem.step_count() as f64,
                 ]);
             }
             if let Some(f) = &sim.fluid {
@@ -169,7 +169,7 @@ impl Outputs {
             return Ok(());
         }
         if let Some(dem) = &sim.dem {
-            let p = &dem.particles;
+            let p = dem.particles();
             let name = format!("particles_{step:09}.vtp");
             let path = self.dir.join(&name);
             let ids: Vec<f64> = p.id.iter().map(|&i| i as f64).collect();

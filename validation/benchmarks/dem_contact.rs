@@ -127,8 +127,10 @@ pub fn single_impact(
         }
     }
     let gap_of = |s: &DemSystem| match partner {
-        Partner::Wall => s.particles.position[0][2] - RADIUS,
-        Partner::Particle => s.particles.position[0][2] - s.particles.position[1][2] - 2.0 * RADIUS,
+        Partner::Wall => s.particles().position[0][2] - RADIUS,
+        Partner::Particle => {
+            s.particles().position[0][2] - s.particles().position[1][2] - 2.0 * RADIUS
+        }
     };
     let mut previous_gap = gap_of(&sys);
     let mut start = None;
@@ -137,7 +139,7 @@ pub fn single_impact(
     while end.is_none() {
         sys.step()?;
         let g = gap_of(&sys);
-        let t = sys.time;
+        let t = sys.time();
         let dt_now = sys.dt();
         if start.is_none() && g < 0.0 && previous_gap >= 0.0 {
             start = Some(t - dt_now + dt_now * previous_gap / (previous_gap - g));
@@ -145,7 +147,7 @@ pub fn single_impact(
             end = Some(t - dt_now + dt_now * previous_gap / (previous_gap - g));
         }
         previous_gap = g;
-        if sys.time > limit_time {
+        if sys.time() > limit_time {
             return Err(crate::Error::Numerical {
                 context: "single_impact".into(),
                 detail: format!("no separation within {limit_time:e} s"),
@@ -154,7 +156,7 @@ pub fn single_impact(
     }
     // one more step so that no contact force acts on the recorded velocities
     sys.step()?;
-    let p = &sys.particles;
+    let p = sys.particles();
     let (vn, vt, spin) = match partner {
         Partner::Wall => (p.velocity[0][2], p.velocity[0][0], p.angular_velocity[0][1]),
         Partner::Particle => (

@@ -240,7 +240,7 @@ pub fn build(
     let mut dem = scene::dem_system(PARTICLE_DENSITY, domain, controls.dem_dt)?;
     // the quick tier's coarse step is refused by the default guard (2-5 % of T_Hertz);
     // settling contacts are slow (|v| < 0.1 m/s), so allow up to 10 % of T_Hertz there
-    dem.params.hertz_fraction = dem.params.hertz_fraction.max(controls.dem_dt / 5e-5);
+    dem.set_hertz_fraction(dem.params().hertz_fraction.max(controls.dem_dt / 5e-5))?;
     let positions = place(c, extent, d, 1954 + (100.0 * c) as u64);
     for x in &positions {
         dem.add_particle(ParticleInit::at(*x, 0.5 * d, 0))?;
@@ -281,16 +281,16 @@ pub fn settle(
     let end_time = controls.end_time(c)?;
     let (mut sim, placed) = build(c, model, controls)?;
     let h = sim.fluid.grid.h;
-    let count = sim.dem.particles.len();
+    let count = sim.dem.particles().len();
     let top_count = ((0.005 * count as f64).round() as usize).max(MIN_TOP_COUNT);
     let mut line = Vec::new();
     let mut heights: Vec<f64> = Vec::with_capacity(count);
     let mut particle_steps = 0.0;
     while sim.time() < end_time {
-        particle_steps += (sim.dem.particles.len() * controls.dem_steps_per_cfd_step) as f64;
+        particle_steps += (sim.dem.particles().len() * controls.dem_steps_per_cfd_step) as f64;
         sim.step()?;
         heights.clear();
-        heights.extend(sim.dem.particles.position.iter().map(|x| x[2]));
+        heights.extend(sim.dem.particles().position.iter().map(|x| x[2]));
         if heights.len() < top_count {
             break;
         }

@@ -97,7 +97,7 @@ pub fn settle(
     let mut sampled = Vec::new();
     while sim.time() < controls.end_time {
         sim.step()?;
-        let p = &sim.dem.particles;
+        let p = sim.dem.particles();
         time.push(sim.time());
         speed.push(-p.velocity[0][2]);
         // the fluid velocity the drag used, from the fluid after this step's CFD solve

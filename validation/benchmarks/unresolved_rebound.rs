@@ -66,7 +66,7 @@ pub fn drop(
     };
     let start = [0.5 * side, 0.5 * side, RELEASE_GAP + r];
     let mut sim = scene::single_particle(grid, density, start, dem_dt, settings)?;
-    let mass = sim.dem.particles.mass[0];
+    let mass = sim.dem.particles().mass[0];
     let end_time = 0.25;
     let mut trajectory = Vec::new();
     let mut impact_speed = None;
@@ -76,12 +76,12 @@ pub fn drop(
         // DEM sub-steps are taken inside the coupled step; watch them at DEM resolution
         // by stepping the coupling once and sampling the state it leaves.
         let before = (
-            sim.dem.particles.position[0][2] - r,
-            sim.dem.particles.velocity[0][2],
+            sim.dem.particles().position[0][2] - r,
+            sim.dem.particles().velocity[0][2],
         );
         sim.step()?;
-        let gap = sim.dem.particles.position[0][2] - r;
-        let vz = sim.dem.particles.velocity[0][2];
+        let gap = sim.dem.particles().position[0][2] - r;
+        let vz = sim.dem.particles().velocity[0][2];
         trajectory.push((sim.time(), gap));
         if impact_speed.is_none() && gap <= 0.0 {
             // speed at the last sample before contact; refined below by a DEM-step replay

@@ -57,10 +57,10 @@ pub fn step_with_dem(
         dem.check_time_step()?;
     }
     crate::error::require_positive("dem.dt()", dem.dt())?;
-    if dem.params.gravity != ib.gravity {
+    if dem.params().gravity != ib.gravity {
         return Err(Error::invalid(
             "dem.gravity with the resolved coupling",
-            format!("{:?}", dem.params.gravity),
+            format!("{:?}", dem.params().gravity),
             format!(
                 "equal to the coupling's gravity {:?} (weight from the DEM, buoyancy eq 3.34 \
                  from the coupling)",
@@ -69,7 +69,7 @@ pub fn step_with_dem(
         ));
     }
     let dt = interval as f64 * dem.dt();
-    let p = &dem.particles;
+    let p = dem.particles();
     let report = ib.step(
         fluid,
         dt,
@@ -80,15 +80,15 @@ pub fn step_with_dem(
             radius: &p.radius,
         },
     )?;
-    let p = &mut dem.particles;
+    let p = dem.particles_mut();
     for (i, d) in ib.diagnostics.iter().enumerate() {
         // Hydrodynamic force (momentum exchange + internal fluid) plus buoyancy, eq 3.34.
         p.external_force[i] = std::array::from_fn(|k| d.force[k] + d.buoyancy[k]);
         p.external_torque[i] = d.torque;
     }
-    let removed = dem.removed_count;
+    let removed = dem.removed_count();
     dem.run(interval as u64)?;
-    if dem.removed_count != removed {
+    if dem.removed_count() != removed {
         ib.reset_history();
     }
     Ok(report)

@@ -48,16 +48,16 @@ impl FluidPhase for FluidSolver {
 
 impl ParticlePhase for DemSystem {
     fn positions(&self) -> &[[f64; 3]] {
-        &self.particles.position
+        &self.particles().position
     }
     fn radii(&self) -> &[f64] {
-        &self.particles.radius
+        &self.particles().radius
     }
     fn velocities(&self) -> &[[f64; 3]] {
-        &self.particles.velocity
+        &self.particles().velocity
     }
     fn external_force_mut(&mut self) -> &mut [[f64; 3]] {
-        &mut self.particles.external_force
+        &mut self.particles_mut().external_force
     }
     fn dt(&self) -> f64 {
         DemSystem::dt(self)
@@ -66,7 +66,7 @@ impl ParticlePhase for DemSystem {
         self.step()
     }
     fn ids(&self) -> Option<&[u64]> {
-        Some(&self.particles.id)
+        Some(&self.particles().id)
     }
 }
 
@@ -127,7 +127,7 @@ impl CoupledSimulation {
             CouplingModel::ModelA => VolumeAveraging::ModelA,
             CouplingModel::ModelB => VolumeAveraging::ModelB,
         };
-        fluid.gravity = dem.params.gravity;
+        fluid.gravity = dem.params().gravity;
         initialise_hydrostatic_pressure(&mut fluid);
         let mut coupling = UnresolvedCoupling::new(settings)?;
         coupling.evaluate(&mut fluid, &mut dem)?;
@@ -153,7 +153,7 @@ impl CoupledSimulation {
 
     /// Simulated time [s] (of the DEM, which has completed every sub-step).
     pub fn time(&self) -> f64 {
-        self.dem.time
+        self.dem.time()
     }
 
     /// Total momentum of fluid and particles plus the impulses in flight [kg m/s]:
@@ -187,12 +187,12 @@ impl CoupledSimulation {
                 }
             }
         }
-        let particles = self.dem.particles.linear_momentum();
+        let particles = self.dem.particles().linear_momentum();
         let half_kick = 0.5 * self.dem.dt();
-        let p = &self.dem.particles;
-        let g = self.dem.params.gravity;
+        let p = self.dem.particles();
+        let g = self.dem.params().gravity;
         let mut owed = [0.0; 3];
-        if self.dem.step_count == 0 {
+        if self.dem.step_count() == 0 {
             // before its first step the DEM has not computed F yet: its set-up will take
             // the held coupling force and gravity (contacts sum to zero)
             for (f, m) in p.external_force.iter().zip(&p.mass) {
