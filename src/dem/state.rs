@@ -2,7 +2,8 @@
 //! parameters, clocks, and the buffers the stages keep between steps (neighbour and wall
 //! lists with their contact histories, predicted velocities, pair outputs). The stages
 //! that advance it live in [`crate::dem::step`], one file each; this file only builds the
-//! state and hands out read access.
+//! state and hands out access to it (read access, and `_mut` access where a coupling or a
+//! set-up must change it).
 //!
 //! Determinism: every force sum runs in a fixed order that does not depend on the
 //! number of rayon threads (pair forces are stored per pair and gathered per particle).
@@ -263,12 +264,6 @@ impl DemSystem {
     /// The walls, in the order they were added.
     pub fn walls(&self) -> &[Wall] {
         &self.walls
-    }
-
-    /// The walls, to change their prescribed velocity (their shape and material are fixed
-    /// once added).
-    pub fn walls_mut(&mut self) -> &mut [Wall] {
-        &mut self.walls
     }
 
     /// The simulation box and its boundaries.
