@@ -20,13 +20,11 @@ fn lattice_scene(nx: usize, ny: usize, nz: usize, v0: f64, damping: DampingVeloc
     let material = Material::new(2600.0, 5e6, 0.3).unwrap();
     let table = MaterialTable::single(material, Interaction::new(0.5, 0.6, 0.0).unwrap());
     let domain = Domain::open([0.0; 3], hi).unwrap();
-    let params = DemParameters {
-        gravity: [0.0, 0.0, -9.81],
-        time_step: TimeStep::Fixed(1e-6),
-        skin: Some(0.00025),
-        damping_velocity: damping,
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default()
+        .with_gravity([0.0, 0.0, -9.81])
+        .with_time_step(TimeStep::Fixed(1e-6))
+        .with_skin(Some(0.00025))
+        .with_damping_velocity(damping);
     let mut sys = DemSystem::new(table, domain, params).unwrap();
     for axis in 0..3 {
         for (point, sign) in [(0.0, 1.0), (hi[axis], -1.0)] {

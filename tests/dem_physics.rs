@@ -174,13 +174,11 @@ fn periodic_gas(
         sand(),
         Interaction::new(restitution, friction, 0.0).unwrap(),
     );
-    let params = DemParameters {
-        gravity: [0.0; 3],
-        time_step: TimeStep::Auto,
-        hertz_fraction: dt_fraction,
-        guard_interval: u64::MAX,
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default()
+        .with_gravity([0.0; 3])
+        .with_time_step(TimeStep::Auto)
+        .with_hertz_fraction(dt_fraction)
+        .with_guard_interval(u64::MAX);
     let mut sys = DemSystem::new(table, domain, params).unwrap();
     let mut placed: Vec<[f64; 3]> = Vec::new();
     while placed.len() < n {
@@ -257,7 +255,7 @@ proptest::proptest! {
     ) {
         let table = MaterialTable::single(sand(), Interaction::new(e, mu, 0.0).unwrap());
         let domain = Domain::open([-0.01; 3], [0.01; 3]).unwrap();
-        let params = DemParameters { gravity: [0.0; 3], ..DemParameters::default() };
+        let params = DemParameters::default().with_gravity([0.0; 3]);
         let mut sys = DemSystem::new(table, domain, params).unwrap();
         let sep = 1.05 * (r1 + r2);
         let lateral = offset * (r1 + r2).min(sep);
@@ -358,7 +356,8 @@ fn results_are_bit_identical_with_one_and_two_threads() {
             .unwrap();
         pool.install(|| {
             let mut sys = periodic_gas(3000, 0.5, 0.6, 11, 0.02);
-            sys.params_mut().gravity = [0.0, 0.0, -9.81];
+            sys.set_params(sys.params().with_gravity([0.0, 0.0, -9.81]))
+                .unwrap();
             sys.run(300).unwrap();
             (
                 sys.particles().position.clone(),
@@ -395,9 +394,12 @@ fn run_is_bit_identical_to_single_steps() {
     ] {
         let make = || {
             let mut sys = periodic_gas(400, 0.5, 0.6, 5, 0.02);
-            sys.params_mut().gravity = [0.0, 0.0, -9.81];
-            sys.params_mut().damping_velocity = damping;
-            sys.params_mut().guard_interval = 37;
+            sys.set_params(sys.params().with_gravity([0.0, 0.0, -9.81]))
+                .unwrap();
+            sys.set_params(sys.params().with_damping_velocity(damping))
+                .unwrap();
+            sys.set_params(sys.params().with_guard_interval(37))
+                .unwrap();
             sys.domain_mut().boundary[2] = boundary;
             if boundary == Boundary::Destroy {
                 // the lowest particle, fast downwards: it leaves through the bottom
@@ -430,10 +432,7 @@ fn run_is_bit_identical_to_single_steps() {
 fn time_step_guard_refuses_too_large_step_naming_both_time_scales() {
     let table = MaterialTable::single(sand(), Interaction::new(0.5, 0.5, 0.0).unwrap());
     let domain = Domain::open([-0.01; 3], [0.01; 3]).unwrap();
-    let params = DemParameters {
-        time_step: TimeStep::Fixed(1e-5),
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default().with_time_step(TimeStep::Fixed(1e-5));
     let mut sys = DemSystem::new(table, domain, params).unwrap();
     sys.add_particle(ParticleInit::at([0.0; 3], 2.5e-4, 0).with_velocity([0.0, 0.0, -1.0]))
         .unwrap();
@@ -483,10 +482,7 @@ fn non_finite_force_inside_a_fused_run_is_reported_as_a_force() {
     for damping in [DampingVelocity::HalfStep, DampingVelocity::Predicted] {
         let table = MaterialTable::single(sand(), Interaction::new(0.5, 0.5, 0.0).unwrap());
         let domain = Domain::open([-0.01; 3], [0.01; 3]).unwrap();
-        let params = DemParameters {
-            damping_velocity: damping,
-            ..DemParameters::default()
-        };
+        let params = DemParameters::default().with_damping_velocity(damping);
         let mut sys = DemSystem::new(table, domain, params).unwrap();
         for k in 0..3 {
             sys.add_particle(ParticleInit::at([k as f64 * 1e-3, 0.0, 0.0], 2.5e-4, 0))
@@ -506,11 +502,9 @@ fn non_finite_force_inside_a_fused_run_is_reported_as_a_force() {
 fn external_force_hook_and_fixed_particles() {
     let table = MaterialTable::single(sand(), Interaction::new(0.5, 0.5, 0.0).unwrap());
     let domain = Domain::open([-0.01; 3], [0.01; 3]).unwrap();
-    let params = DemParameters {
-        gravity: [0.0; 3],
-        time_step: TimeStep::Fixed(1e-6),
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default()
+        .with_gravity([0.0; 3])
+        .with_time_step(TimeStep::Fixed(1e-6));
     let mut sys = DemSystem::new(table, domain, params).unwrap();
     sys.add_particle(ParticleInit::at([0.0; 3], 2.5e-4, 0))
         .unwrap();
@@ -543,7 +537,8 @@ fn near_list_misses_no_contact_among_fast_particles() {
 
 fn near_list_check(damping: DampingVelocity) {
     let mut sys = periodic_gas(300, 0.5, 0.6, 5, 0.02);
-    sys.params_mut().damping_velocity = damping;
+    sys.set_params(sys.params().with_damping_velocity(damping))
+        .unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
     for v in &mut sys.particles_mut().velocity {
         *v = [0, 1, 2].map(|_| 4.0 * (rng.gen::<f64>() - 0.5));

@@ -9,10 +9,7 @@ fn sand() -> Material {
 
 fn system(material: Material, gravity: [f64; 3], domain: Domain) -> DemSystem {
     let table = MaterialTable::single(material, Interaction::new(0.5, 0.6, 0.0).unwrap());
-    let params = DemParameters {
-        gravity,
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default().with_gravity(gravity);
     DemSystem::new(table, domain, params).unwrap()
 }
 
@@ -268,7 +265,7 @@ fn stiff_and_extreme_cases_are_stable_or_refused() {
             .unwrap(); // overlap 1 % of r
         s.add_particle(ParticleInit::at([0.002, 0.0, 0.003], r, 0).with_velocity([0.0, 0.0, -2.0]))
             .unwrap();
-        s.params_mut().impact_speed = 4.0;
+        s.set_params(s.params().with_impact_speed(4.0)).unwrap();
         s.step().unwrap();
         let e0 = s.kinetic_energy()
             + s.elastic_energy()

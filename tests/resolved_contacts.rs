@@ -39,12 +39,10 @@ fn dem(fluid: &FluidSolver) -> DemSystem {
         [Boundary::Periodic, Boundary::Periodic, Boundary::Open],
     )
     .unwrap();
-    let params = DemParameters {
-        gravity: G,
+    let params = DemParameters::default()
+        .with_gravity(G)
         // A small Verlet skin: the periodic axes must be >= 3 (d + skin) long.
-        skin: Some(0.25 * R),
-        ..DemParameters::default()
-    };
+        .with_skin(Some(0.25 * R));
     let mut s = DemSystem::new(table, domain, params).unwrap();
     s.add_wall(Wall::new(
         WallShape::Plane(PlaneWall::new([0.0; 3], [0.0, 0.0, 1.0]).unwrap()),

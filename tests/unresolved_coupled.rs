@@ -19,11 +19,9 @@ const R: f64 = 2.5e-4;
 fn dem(domain: Domain, density: f64, gravity: [f64; 3]) -> DemSystem {
     let mat = Material::new(density, 5e6, 0.3).unwrap();
     let table = MaterialTable::single(mat, Interaction::new(0.5, 0.6, 0.0).unwrap());
-    let params = DemParameters {
-        gravity,
-        time_step: TimeStep::Fixed(1e-6),
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default()
+        .with_gravity(gravity)
+        .with_time_step(TimeStep::Fixed(1e-6));
     DemSystem::new(table, domain, params).unwrap()
 }
 

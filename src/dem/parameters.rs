@@ -1,8 +1,8 @@
 //! The numerical knobs of a DEM step: [`DemParameters`] (one struct, every field with
 //! its documented default), how the time step is chosen ([`TimeStep`]) and which velocity
-//! the contact damping sees ([`DampingVelocity`]). Build one with struct-update syntax,
-//! `DemParameters { time_step: TimeStep::Fixed(1e-6), ..Default::default() }`, and pass
-//! it to [`crate::dem::DemSystem::new`], which validates it.
+//! the contact damping sees ([`DampingVelocity`]). Build one from the defaults,
+//! `DemParameters::default().with_time_step(TimeStep::Fixed(1e-6))`, and pass it to
+//! [`crate::dem::DemSystem::new`], which validates it.
 
 use super::contact::{ContactLaw, ContactModel, RollingResistance};
 use crate::{Error, Result};
@@ -28,33 +28,41 @@ pub enum DampingVelocity {
     Predicted,
 }
 
-/// Every numerical knob of a DEM step, with documented defaults.
+/// Every numerical knob of a DEM step, with documented defaults: build one from
+/// `DemParameters::default()` with the `with_*` methods, read it with the getters of the
+/// same names, and check it with [`DemParameters::validate`] (which
+/// [`crate::dem::DemSystem::new`] does).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DemParameters {
     /// Gravitational acceleration [m/s^2]. Default (0, 0, -9.81).
-    pub gravity: [f64; 3],
-    pub contact_model: ContactModel,
-    pub rolling_resistance: RollingResistance,
+    pub(in crate::dem) gravity: [f64; 3],
+    /// The contact law. Default [`ContactModel::HertzMindlin`].
+    pub(in crate::dem) contact_model: ContactModel,
+    /// Default [`RollingResistance::Off`].
+    pub(in crate::dem) rolling_resistance: RollingResistance,
     /// Default [`DampingVelocity::Predicted`]; `HalfStep` reproduces LIGGGHTS exactly.
-    pub damping_velocity: DampingVelocity,
-    pub time_step: TimeStep,
+    pub(in crate::dem) damping_velocity: DampingVelocity,
+    /// Default [`TimeStep::Auto`].
+    pub(in crate::dem) time_step: TimeStep,
     /// Largest allowed dt as a fraction of the Rayleigh time. Default 0.2 (seed section 7.2.2).
-    pub rayleigh_fraction: f64,
-    /// Largest allowed dt as a fraction of the contact law's impact duration (the Hertz time
-    /// for Hertz-Mindlin, [`crate::dem::contact::ContactLaw::contact_time`]). Default 0.02: the seed (section
-    /// 7.2.2) used 5 %; at 2 % the realised restitution is within 0.1 % of the requested
-    /// one for every e >= 0.051 with the default damping scheme (dem-contact benchmark).
-    pub hertz_fraction: f64,
-    /// Characteristic impact speed for the Hertz time [m/s]; the guard uses
+    pub(in crate::dem) rayleigh_fraction: f64,
+    /// Largest allowed dt as a fraction of the contact law's impact duration
+    /// ([`crate::dem::contact::ContactLaw::contact_time`], the Hertz time for Hertz-Mindlin).
+    /// Default 0.02: the seed (section 7.2.2) used 5 %; at 2 % the realised restitution is
+    /// within 0.1 % of the requested one for every e >= 0.051 with the default damping
+    /// scheme (dem-contact benchmark).
+    pub(in crate::dem) hertz_fraction: f64,
+    /// Characteristic impact speed for the contact duration [m/s]; the guard uses
     /// max(this, 2 max |v|) (LIGGGHTS uses 2 v_max). Default 0.
-    pub impact_speed: f64,
-    /// Verlet skin [m]; None = 0.5 x the largest particle radius... set at first step.
-    pub skin: Option<f64>,
+    pub(in crate::dem) impact_speed: f64,
+    /// Verlet skin [m]; None = the largest particle radius (1 mm without particles), set at
+    /// the first step. Default None.
+    pub(in crate::dem) skin: Option<f64>,
     /// Steps between re-evaluations of the time-step guard. Default 100.
-    pub guard_interval: u64,
+    pub(in crate::dem) guard_interval: u64,
     /// Largest overlap allowed between particles (or with a wall) when a run starts,
     /// as a fraction of the effective radius R*. Default 0.05.
-    pub max_initial_overlap: f64,
+    pub(in crate::dem) max_initial_overlap: f64,
 }
 
 impl Default for DemParameters {
@@ -72,6 +80,129 @@ impl Default for DemParameters {
             guard_interval: 100,
             max_initial_overlap: 0.05,
         }
+    }
+}
+
+impl DemParameters {
+    /// Gravitational acceleration [m/s^2].
+    pub fn gravity(&self) -> [f64; 3] {
+        self.gravity
+    }
+
+    /// The contact law.
+    pub fn contact_model(&self) -> ContactModel {
+        self.contact_model
+    }
+
+    /// The rolling-resistance model.
+    pub fn rolling_resistance(&self) -> RollingResistance {
+        self.rolling_resistance
+    }
+
+    /// Which velocity the contact damping sees.
+    pub fn damping_velocity(&self) -> DampingVelocity {
+        self.damping_velocity
+    }
+
+    /// How the time step is chosen.
+    pub fn time_step(&self) -> TimeStep {
+        self.time_step
+    }
+
+    /// Largest dt as a fraction of the Rayleigh time.
+    pub fn rayleigh_fraction(&self) -> f64 {
+        self.rayleigh_fraction
+    }
+
+    /// Largest dt as a fraction of the contact law's impact duration.
+    pub fn hertz_fraction(&self) -> f64 {
+        self.hertz_fraction
+    }
+
+    /// Characteristic impact speed for the contact duration [m/s].
+    pub fn impact_speed(&self) -> f64 {
+        self.impact_speed
+    }
+
+    /// Verlet skin [m] (None: chosen at the first step).
+    pub fn skin(&self) -> Option<f64> {
+        self.skin
+    }
+
+    /// Steps between re-evaluations of the time-step guard.
+    pub fn guard_interval(&self) -> u64 {
+        self.guard_interval
+    }
+
+    /// Largest initial overlap as a fraction of R*.
+    pub fn max_initial_overlap(&self) -> f64 {
+        self.max_initial_overlap
+    }
+
+    /// This with `gravity` set (gravitational acceleration [m/s^2].)
+    pub fn with_gravity(mut self, gravity: [f64; 3]) -> Self {
+        self.gravity = gravity;
+        self
+    }
+
+    /// This with `contact_model` set (the contact law.)
+    pub fn with_contact_model(mut self, contact_model: ContactModel) -> Self {
+        self.contact_model = contact_model;
+        self
+    }
+
+    /// This with `rolling_resistance` set (the rolling-resistance model.)
+    pub fn with_rolling_resistance(mut self, rolling_resistance: RollingResistance) -> Self {
+        self.rolling_resistance = rolling_resistance;
+        self
+    }
+
+    /// This with `damping_velocity` set (which velocity the contact damping sees.)
+    pub fn with_damping_velocity(mut self, damping_velocity: DampingVelocity) -> Self {
+        self.damping_velocity = damping_velocity;
+        self
+    }
+
+    /// This with `time_step` set (how the time step is chosen.)
+    pub fn with_time_step(mut self, time_step: TimeStep) -> Self {
+        self.time_step = time_step;
+        self
+    }
+
+    /// This with `rayleigh_fraction` set (largest dt as a fraction of the Rayleigh time.)
+    pub fn with_rayleigh_fraction(mut self, rayleigh_fraction: f64) -> Self {
+        self.rayleigh_fraction = rayleigh_fraction;
+        self
+    }
+
+    /// This with `hertz_fraction` set (largest dt as a fraction of the contact law's impact duration.)
+    pub fn with_hertz_fraction(mut self, hertz_fraction: f64) -> Self {
+        self.hertz_fraction = hertz_fraction;
+        self
+    }
+
+    /// This with `impact_speed` set (characteristic impact speed for the contact duration [m/s].)
+    pub fn with_impact_speed(mut self, impact_speed: f64) -> Self {
+        self.impact_speed = impact_speed;
+        self
+    }
+
+    /// This with `skin` set (verlet skin [m] (None: chosen at the first step).)
+    pub fn with_skin(mut self, skin: Option<f64>) -> Self {
+        self.skin = skin;
+        self
+    }
+
+    /// This with `guard_interval` set (steps between re-evaluations of the time-step guard.)
+    pub fn with_guard_interval(mut self, guard_interval: u64) -> Self {
+        self.guard_interval = guard_interval;
+        self
+    }
+
+    /// This with `max_initial_overlap` set (largest initial overlap as a fraction of R*.)
+    pub fn with_max_initial_overlap(mut self, max_initial_overlap: f64) -> Self {
+        self.max_initial_overlap = max_initial_overlap;
+        self
     }
 }
 

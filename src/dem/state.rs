@@ -271,16 +271,19 @@ impl DemSystem {
         &self.domain
     }
 
-    /// The parameters (change the time step with [`DemSystem::set_time_step`] or
-    /// [`DemSystem::fix_time_step`]).
+    /// The parameters (replace them with [`DemSystem::set_params`]; change only the time
+    /// step with [`DemSystem::set_time_step`] or [`DemSystem::fix_time_step`]).
     pub fn params(&self) -> &DemParameters {
         &self.params
     }
 
-    /// The parameters, to change before the first step (a set-up that varies one knob of
-    /// a built system); the time step follows them ([`DemSystem::dt`] is derived).
-    pub fn params_mut(&mut self) -> &mut DemParameters {
-        &mut self.params
+    /// Replace the parameters, e.g. to vary one knob of a built system before its first
+    /// step (`sys.set_params(sys.params().with_gravity(g))`); they are validated as in
+    /// [`DemSystem::new`], and the time step follows them ([`DemSystem::dt`] is derived).
+    pub fn set_params(&mut self, params: DemParameters) -> Result<()> {
+        params.validate()?;
+        self.params = params;
+        Ok(())
     }
 
     /// The domain, to change its boundaries before the first step.
@@ -331,16 +334,6 @@ impl DemSystem {
             crate::error::require_positive("dem.time_step", dt)?;
         }
         self.params.time_step = time_step;
-        Ok(())
-    }
-
-    /// Change the largest step as a fraction of the contact law's impact duration
-    /// ([`DemParameters::hertz_fraction`]; checked by the guard from its next evaluation).
-    pub fn set_hertz_fraction(&mut self, fraction: f64) -> Result<()> {
-        if !(fraction.is_finite() && fraction > 0.0 && fraction <= 1.0) {
-            return Err(Error::invalid("dem.hertz_fraction", fraction, "(0, 1]"));
-        }
-        self.params.hertz_fraction = fraction;
         Ok(())
     }
 

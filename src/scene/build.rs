@@ -230,18 +230,16 @@ pub fn dem_parameters(scene: &Scene) -> DemParameters {
     } else {
         RollingResistance::Off
     };
-    DemParameters {
-        gravity: scene.gravity,
-        contact_model: contact_model(scene),
-        rolling_resistance: rolling,
-        time_step: match scene.time.dem_dt {
+    DemParameters::default()
+        .with_gravity(scene.gravity)
+        .with_contact_model(contact_model(scene))
+        .with_rolling_resistance(rolling)
+        .with_time_step(match scene.time.dem_dt {
             TimeStep::Fixed(dt) => dem::TimeStep::Fixed(dt),
             TimeStep::Auto(_) => dem::TimeStep::Auto,
-        },
-        rayleigh_fraction: scene.time.rayleigh_fraction,
-        impact_speed: characteristic_impact_speed(scene),
-        ..DemParameters::default()
-    }
+        })
+        .with_rayleigh_fraction(scene.time.rayleigh_fraction)
+        .with_impact_speed(characteristic_impact_speed(scene))
 }
 
 /// The DEM system of a scene with particles and its walls, without any particle yet

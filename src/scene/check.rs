@@ -233,8 +233,8 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
     if let Some(sys) = &dem {
         // the guard of crate::dem: Rayleigh (eq 3.6) and Hertz (eq 3.5) limits
         let limits = sys.time_step_limits();
-        let rf = sys.params().rayleigh_fraction;
-        let hf = sys.params().hertz_fraction;
+        let rf = sys.params().rayleigh_fraction();
+        let hf = sys.params().hertz_fraction();
         report.rayleigh_time = Derived::Value(limits.rayleigh);
         report.impact_speed = Derived::Value(limits.impact_speed);
         report.hertz_time = if limits.hertz.is_finite() {

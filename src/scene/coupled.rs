@@ -74,7 +74,7 @@ pub fn couple(
             CouplingModel::ModelA => VolumeAveraging::ModelA,
             CouplingModel::ModelB => VolumeAveraging::ModelB,
         };
-        fluid.gravity = dem.params().gravity;
+        fluid.gravity = dem.params().gravity();
         dem.fix_time_step();
         return Ok(CoupledSimulation {
             fluid,

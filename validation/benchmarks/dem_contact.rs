@@ -74,26 +74,24 @@ pub fn single_impact(
     let material = Material::new(DENSITY, YOUNGS_MODULUS, POISSON_RATIO)?;
     let table = MaterialTable::single(material, Interaction::new(e, mu, 0.0)?);
     let domain = Domain::open([-0.01; 3], [0.01; 3])?;
-    let params = DemParameters {
-        gravity: [0.0; 3],
-        contact_model: model,
-        damping_velocity: damping,
-        time_step: match dt {
+    let params = DemParameters::default()
+        .with_gravity([0.0; 3])
+        .with_contact_model(model)
+        .with_damping_velocity(damping)
+        .with_time_step(match dt {
             Some(dt) => TimeStep::Fixed(dt),
             None => TimeStep::Auto,
-        },
-        impact_speed: 0.0,
+        })
+        .with_impact_speed(0.0)
         // a given dt is a deliberate study of the error against dt, beyond the guard
-        rayleigh_fraction: if dt.is_some() { 1.0 } else { 0.2 },
-        hertz_fraction: if dt.is_some() {
+        .with_rayleigh_fraction(if dt.is_some() { 1.0 } else { 0.2 })
+        .with_hertz_fraction(if dt.is_some() {
             1.0
         } else {
-            DemParameters::default().hertz_fraction
-        },
+            DemParameters::default().hertz_fraction()
+        })
         // an isolated impact: one guard evaluation at the start is enough
-        guard_interval: u64::MAX,
-        ..DemParameters::default()
-    };
+        .with_guard_interval(u64::MAX);
     let mut sys = DemSystem::new(table, domain, params)?;
     let estimate = analytic_hertz_duration(partner, normal_speed.max(1e-6));
     // start with a gap crossed in ~0.1 contact durations, so contact begins mid-step
@@ -192,10 +190,7 @@ fn single_impact_setup_dt(
     let material = Material::new(DENSITY, YOUNGS_MODULUS, POISSON_RATIO)?;
     let table = MaterialTable::single(material, Interaction::new(0.5, 0.0, 0.0)?);
     let domain = Domain::open([-0.01; 3], [0.01; 3])?;
-    let params = DemParameters {
-        gravity: [0.0; 3],
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default().with_gravity([0.0; 3]);
     let mut sys = DemSystem::new(table, domain, params)?;
     let v = match partner {
         Partner::Wall => [tangential_speed, 0.0, -normal_speed],

@@ -240,7 +240,10 @@ pub fn build(
     let mut dem = scene::dem_system(PARTICLE_DENSITY, domain, controls.dem_dt)?;
     // the quick tier's coarse step is refused by the default guard (2-5 % of T_Hertz);
     // settling contacts are slow (|v| < 0.1 m/s), so allow up to 10 % of T_Hertz there
-    dem.set_hertz_fraction(dem.params().hertz_fraction.max(controls.dem_dt / 5e-5))?;
+    dem.set_params(
+        dem.params()
+            .with_hertz_fraction(dem.params().hertz_fraction().max(controls.dem_dt / 5e-5)),
+    )?;
     let positions = place(c, extent, d, 1954 + (100.0 * c) as u64);
     for x in &positions {
         dem.add_particle(ParticleInit::at(*x, 0.5 * d, 0))?;

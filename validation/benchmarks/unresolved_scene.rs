@@ -57,11 +57,9 @@ pub fn cells_covering(length: f64, h: f64) -> usize {
 pub fn dem_system(particle_density: f64, domain: Domain, dt: f64) -> Result<DemSystem> {
     let material = Material::new(particle_density, YOUNGS_MODULUS, POISSON_RATIO)?;
     let table = MaterialTable::single(material, Interaction::new(RESTITUTION, FRICTION, 0.0)?);
-    let params = DemParameters {
-        gravity: [0.0, 0.0, -GRAVITY],
-        time_step: TimeStep::Fixed(dt),
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default()
+        .with_gravity([0.0, 0.0, -GRAVITY])
+        .with_time_step(TimeStep::Fixed(dt));
     DemSystem::new(table, domain, params)
 }
 

@@ -57,10 +57,10 @@ pub fn step_with_dem(
         dem.check_time_step()?;
     }
     crate::error::require_positive("dem.dt()", dem.dt())?;
-    if dem.params().gravity != ib.gravity {
+    if dem.params().gravity() != ib.gravity {
         return Err(Error::invalid(
             "dem.gravity with the resolved coupling",
-            format!("{:?}", dem.params().gravity),
+            format!("{:?}", dem.params().gravity()),
             format!(
                 "equal to the coupling's gravity {:?} (weight from the DEM, buoyancy eq 3.34 \
                  from the coupling)",

@@ -127,7 +127,7 @@ impl CoupledSimulation {
             CouplingModel::ModelA => VolumeAveraging::ModelA,
             CouplingModel::ModelB => VolumeAveraging::ModelB,
         };
-        fluid.gravity = dem.params().gravity;
+        fluid.gravity = dem.params().gravity();
         initialise_hydrostatic_pressure(&mut fluid);
         let mut coupling = UnresolvedCoupling::new(settings)?;
         coupling.evaluate(&mut fluid, &mut dem)?;
@@ -190,7 +190,7 @@ impl CoupledSimulation {
         let particles = self.dem.particles().linear_momentum();
         let half_kick = 0.5 * self.dem.dt();
         let p = self.dem.particles();
-        let g = self.dem.params().gravity;
+        let g = self.dem.params().gravity();
         let mut owed = [0.0; 3];
         if self.dem.step_count() == 0 {
             // before its first step the DEM has not computed F yet: its set-up will take
