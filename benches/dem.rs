@@ -20,13 +20,11 @@ fn lattice_scene(nx: usize, ny: usize, nz: usize, v0: f64, damping: DampingVeloc
     let material = Material::new(2600.0, 5e6, 0.3).unwrap();
     let table = MaterialTable::single(material, Interaction::new(0.5, 0.6, 0.0).unwrap());
     let domain = Domain::open([0.0; 3], hi).unwrap();
-    let params = DemParameters {
-        gravity: [0.0, 0.0, -9.81],
-        time_step: TimeStep::Fixed(1e-6),
-        skin: Some(0.00025),
-        damping_velocity: damping,
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default()
+        .with_gravity([0.0, 0.0, -9.81])
+        .with_time_step(TimeStep::Fixed(1e-6))
+        .with_skin(Some(0.00025))
+        .with_damping_velocity(damping);
     let mut sys = DemSystem::new(table, domain, params).unwrap();
     for axis in 0..3 {
         for (point, sign) in [(0.0, 1.0), (hi[axis], -1.0)] {
@@ -80,12 +78,12 @@ fn lattice_main(args: &[String]) {
         _ => DampingVelocity::HalfStep,
     };
     let mut sys = lattice_scene(nx, ny, nz, v0, damping);
-    let n = sys.particles.len();
+    let n = sys.particles().len();
     sys.step().unwrap(); // set-up (guard, first neighbour build, first forces)
     let start = Instant::now();
     sys.run(steps - 1).unwrap();
     let wall = start.elapsed().as_secs_f64();
-    let t = sys.timers;
+    let t = sys.timers();
     println!(
         "PROPPANT N={n} steps={steps} threads={} wall_s={wall:.4} ns_per_particle_step={:.2}",
         rayon::current_num_threads(),
@@ -105,8 +103,8 @@ fn lattice_main(args: &[String]) {
     );
     println!(
         "FINAL KE_trans = {:.6e} J, KE_rot = {:.6e} J, pair contacts = {}",
-        sys.particles.kinetic_energy_translational(),
-        sys.particles.kinetic_energy_rotational(),
+        sys.particles().kinetic_energy_translational(),
+        sys.particles().kinetic_energy_rotational(),
         sys.pair_contact_count()
     );
 }

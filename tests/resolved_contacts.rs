@@ -39,12 +39,10 @@ fn dem(fluid: &FluidSolver) -> DemSystem {
         [Boundary::Periodic, Boundary::Periodic, Boundary::Open],
     )
     .unwrap();
-    let params = DemParameters {
-        gravity: G,
+    let params = DemParameters::default()
+        .with_gravity(G)
         // A small Verlet skin: the periodic axes must be >= 3 (d + skin) long.
-        skin: Some(0.25 * R),
-        ..DemParameters::default()
-    };
+        .with_skin(Some(0.25 * R));
     let mut s = DemSystem::new(table, domain, params).unwrap();
     s.add_wall(Wall::new(
         WallShape::Plane(PlaneWall::new([0.0; 3], [0.0, 0.0, 1.0]).unwrap()),
@@ -73,7 +71,7 @@ fn run(
 ) -> (f64, f64, bool) {
     dem.check_time_step().unwrap();
     let interval = dem_steps_per_fluid_step(fluid, dem, 0.5, 0.95).unwrap();
-    let dt = interval as f64 * dem.dt;
+    let dt = interval as f64 * dem.dt();
     let mut worst_wall: f64 = f64::INFINITY;
     let mut worst_pair: f64 = f64::INFINITY;
     let mut touched = false;
@@ -81,7 +79,7 @@ fn run(
     while t < t_end {
         step_with_dem(fluid, ib, dem, interval).unwrap();
         t += dt;
-        let p = &dem.particles.position;
+        let p = &dem.particles().position;
         for x in p {
             worst_wall = worst_wall.min(x[2] - R);
         }
@@ -98,7 +96,9 @@ fn run(
     eprintln!(
         "{interval} DEM steps of {:.3e} s per IB step; end positions {:?}, velocities {:?}; \
          smallest wall gap {worst_wall:.3e} m, pair gap {worst_pair:.3e} m",
-        dem.dt, dem.particles.position, dem.particles.velocity
+        dem.dt(),
+        dem.particles().position,
+        dem.particles().velocity
     );
     (worst_wall, worst_pair, touched)
 }
@@ -117,7 +117,7 @@ fn sphere_settles_onto_a_wall_and_comes_to_rest() {
     let mut ib = IbCoupling::new(&fluid);
     ib.gravity = G;
     let (worst_wall, _, _) = run(&mut fluid, &mut ib, &mut dem, 0.08);
-    let p = &dem.particles;
+    let p = dem.particles();
     assert!(worst_wall > -0.01 * R, "wall overlap {worst_wall:e} m");
     assert!(
         speed(p.velocity[0]) < 0.01 * 0.045,
@@ -147,7 +147,7 @@ fn sphere_lands_on_another_without_penetrating() {
     assert!(worst_wall > -0.01 * R, "wall overlap {worst_wall:e} m");
     assert!(worst_pair > -0.01 * R, "pair overlap {worst_pair:e} m");
     // The upper sphere is held above the wall by the lower one (it has not passed through).
-    let p = &dem.particles.position;
+    let p = &dem.particles().position;
     assert!(p[1][2] > p[0][2] + 0.5 * R, "{p:?}");
 }
 

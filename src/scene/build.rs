@@ -12,7 +12,7 @@ use super::schema::{
 use crate::coupling::unresolved::UnresolvedCoupling;
 use crate::dem::{
     self, Boundary, DemParameters, DemSystem, Interaction, MaterialTable, ParticleInit, PlaneWall,
-    RollingResistance, TriangleMesh, WallShape,
+    RollingResistance, WallMesh, WallShape,
 };
 use crate::fluid::{self, FaceBc, FluidSolver, Grid, MeanVelocityForcing};
 use crate::surface;
@@ -147,6 +147,26 @@ fn material_id(scene: &Scene, name: &str) -> u16 {
         .expect("validated: every material name exists") as u16
 }
 
+/// The contact law of a scene's `[dem]` section (Hertz-Mindlin without one); the linear
+/// spring-dashpot's tangential stiffness defaults to 2/7 of the normal one (equal normal
+/// and tangential oscillation periods of a sphere, as in Silbert et al. 2001, PRE 64 051302).
+pub fn contact_model(scene: &Scene) -> dem::ContactModel {
+    match scene.dem {
+        Some(super::schema::Dem {
+            contact_model: super::schema::ContactModelName::LinearSpringDashpot,
+            normal_stiffness,
+            tangential_stiffness,
+        }) => {
+            let kn = normal_stiffness.unwrap_or(f64::NAN); // required by validation
+            dem::ContactModel::LinearSpringDashpot {
+                normal_stiffness: kn,
+                tangential_stiffness: tangential_stiffness.unwrap_or(2.0 / 7.0 * kn),
+            }
+        }
+        _ => dem::ContactModel::HertzMindlin,
+    }
+}
+
 /// The DEM parameters a scene asks for.
 pub fn dem_parameters(scene: &Scene) -> DemParameters {
     let rolling = if scene.materials.iter().any(|m| m.rolling_friction > 0.0) {
@@ -154,17 +174,16 @@ pub fn dem_parameters(scene: &Scene) -> DemParameters {
     } else {
         RollingResistance::Off
     };
-    DemParameters {
-        gravity: scene.gravity,
-        rolling_resistance: rolling,
-        time_step: match scene.time.dem_dt {
+    DemParameters::default()
+        .with_gravity(scene.gravity)
+        .with_contact_model(contact_model(scene))
+        .with_rolling_resistance(rolling)
+        .with_time_step(match scene.time.dem_dt {
             TimeStep::Fixed(dt) => dem::TimeStep::Fixed(dt),
             TimeStep::Auto(_) => dem::TimeStep::Auto,
-        },
-        rayleigh_fraction: scene.time.rayleigh_fraction,
-        impact_speed: characteristic_impact_speed(scene),
-        ..DemParameters::default()
-    }
+        })
+        .with_rayleigh_fraction(scene.time.rayleigh_fraction)
+        .with_impact_speed(characteristic_impact_speed(scene))
 }
 
 /// The DEM system of a scene with particles and its walls, without any particle yet
@@ -226,7 +245,7 @@ fn stl_wall_mesh(
     path: &str,
     scale: f64,
     translation: [f64; 3],
-) -> Result<TriangleMesh> {
+) -> Result<WallMesh> {
     let full: PathBuf = scene_dir.join(path);
     let field = format!("{file}: walls[{k}].path");
     let allowed = "a readable STL file (binary or ASCII) with at least one triangle of non-zero area and finite coordinates (path relative to the scene file)";
@@ -266,7 +285,7 @@ fn stl_wall_mesh(
             ),
         ));
     }
-    let mesh = TriangleMesh::new(&placed).map_err(|e| {
+    let mesh = WallMesh::new(&placed).map_err(|e| {
         Error::invalid(
             &field,
             format!(
@@ -298,7 +317,7 @@ fn bounding_box(triangles: &[[[f64; 3]; 3]]) -> ([f64; 3], [f64; 3]) {
 /// DEM's height field is z(x, y) only). Along a periodic particle axis the triangles
 /// within one particle diameter of each face are copied across it, so a particle at
 /// the seam feels the wall's other end (the spectral surface is periodic).
-pub fn rough_fracture_dem_meshes(scene: &Scene, k: usize, file: &str) -> Result<[TriangleMesh; 2]> {
+pub fn rough_fracture_dem_meshes(scene: &Scene, k: usize, file: &str) -> Result<[WallMesh; 2]> {
     let Wall::RoughFracture {
         element_size,
         smoothing_passes,
@@ -323,9 +342,9 @@ pub fn rough_fracture_dem_meshes(scene: &Scene, k: usize, file: &str) -> Result<
         .iter()
         .map(|p| p.diameter.or(p.diameter_range.map(|r| r[1])).unwrap_or(0.0))
         .fold(0.0, f64::max);
-    let to_dem = |m: surface::TriangleMesh| -> Result<TriangleMesh> {
+    let to_dem = |m: surface::TriangleMesh| -> Result<WallMesh> {
         let soup = periodic_copies(m.triangle_soup(), scene, margin);
-        TriangleMesh::new(&soup).map_err(|e| in_field(file, &field, e))
+        WallMesh::new(&soup).map_err(|e| in_field(file, &field, e))
     };
     Ok([to_dem(lower)?, to_dem(upper)?])
 }
@@ -558,7 +577,7 @@ pub fn build(scene: &Scene, file: &Path) -> Result<Simulation> {
     let mut report = BuildReport::default();
     let dem = build_dem(scene, &name, &scene_dir)?;
     if let Some(sys) = &dem {
-        report.particle_count = sys.particles.len();
+        report.particle_count = sys.particles().len();
         report.particle_bytes = particle_bytes(sys);
         report.has_dem = true;
     }
@@ -582,7 +601,7 @@ pub fn build(scene: &Scene, file: &Path) -> Result<Simulation> {
 
 /// Bytes held by the particle arrays (capacity, not length).
 fn particle_bytes(sys: &DemSystem) -> usize {
-    let p = &sys.particles;
+    let p = sys.particles();
     let v3 = std::mem::size_of::<[f64; 3]>();
     v3 * (p.position.capacity()
         + p.velocity.capacity()
@@ -628,7 +647,7 @@ impl Simulation {
     /// Simulated time [s] (the DEM's when there are particles).
     pub fn time(&self) -> f64 {
         match (&self.dem, &self.fluid) {
-            (Some(d), _) => d.time,
+            (Some(d), _) => d.time(),
             (None, Some(f)) => f.time,
             (None, None) => 0.0,
         }
@@ -637,7 +656,7 @@ impl Simulation {
     /// Steps taken: DEM steps with particles, CFD steps for a fluid-only scene.
     pub fn steps(&self) -> u64 {
         match (&self.dem, &self.fluid) {
-            (Some(d), _) => d.step_count,
+            (Some(d), _) => d.step_count(),
             (None, Some(f)) => f.steps,
             (None, None) => 0,
         }
@@ -647,12 +666,12 @@ impl Simulation {
     /// auto mode).
     pub fn dt(&self) -> f64 {
         match (&self.dem, &self.fluid, &self.coupling) {
-            (Some(d), _, Some(c)) => c.settings.dem_steps_per_cfd_step as f64 * d.dt,
+            (Some(d), _, Some(c)) => c.settings.dem_steps_per_cfd_step as f64 * d.dt(),
             (Some(d), Some(_), None) => match self.scene.coupling {
-                Coupling::Resolved { interval, .. } => interval as f64 * d.dt,
-                _ => d.dt,
+                Coupling::Resolved { interval, .. } => interval as f64 * d.dt(),
+                _ => d.dt(),
             },
-            (Some(d), _, None) => d.dt,
+            (Some(d), _, None) => d.dt(),
             (None, Some(f), _) => self.cfd_dt(f),
             (None, None, _) => 0.0,
         }
@@ -789,7 +808,7 @@ impl Simulation {
         if has_dem {
             let mut sys = empty_dem(&sim.scene, source, &sim.scene_dir)?;
             sys.decode_state(&mut d)?;
-            sim.report.particle_count = sys.particles.len();
+            sim.report.particle_count = sys.particles().len();
             sim.report.particle_bytes = particle_bytes(&sys);
             sim.report.has_dem = true;
             sim.dem = Some(sys);
@@ -894,8 +913,8 @@ end = 0.01
         );
         let sim = build_text(&rough).unwrap();
         let dem = sim.dem.as_ref().unwrap();
-        assert_eq!(dem.walls.len(), 2, "the two faces of the fracture");
-        for w in &dem.walls {
+        assert_eq!(dem.walls().len(), 2, "the two faces of the fracture");
+        for w in dem.walls() {
             let WallShape::Mesh(m) = &w.shape else {
                 panic!("a rough-fracture face is a mesh wall")
             };

@@ -65,8 +65,8 @@ pub fn couple(
             CouplingModel::ModelA => VolumeAveraging::ModelA,
             CouplingModel::ModelB => VolumeAveraging::ModelB,
         };
-        fluid.gravity = dem.params.gravity;
-        dem.params.time_step = crate::dem::TimeStep::Fixed(dem.dt);
+        fluid.gravity = dem.params().gravity();
+        dem.fix_time_step();
         return Ok(CoupledSimulation {
             fluid,
             dem,
@@ -74,7 +74,7 @@ pub fn couple(
         });
     }
     dem.check_time_step()?;
-    dem.params.time_step = crate::dem::TimeStep::Fixed(dem.dt);
+    dem.fix_time_step();
     CoupledSimulation::new(fluid, dem, settings)
 }
 
@@ -119,7 +119,7 @@ pub fn couple_resolved(
     if !restored {
         dem.check_time_step()?;
     }
-    dem.params.time_step = crate::dem::TimeStep::Fixed(dem.dt);
+    dem.fix_time_step();
     Ok(ResolvedCoupling {
         ib,
         last_velocity: Vec::new(),
@@ -157,7 +157,7 @@ pub fn step_resolved(
     dem: &mut DemSystem,
     interval: usize,
 ) -> Result<()> {
-    let p = &dem.particles;
+    let p = dem.particles();
     resolved.last_velocity.clear();
     resolved.last_velocity.extend_from_slice(&p.velocity);
     resolved.last_angular_velocity.clear();

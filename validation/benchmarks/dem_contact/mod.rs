@@ -76,26 +76,24 @@ pub fn single_impact(
     let material = Material::new(DENSITY, YOUNGS_MODULUS, POISSON_RATIO)?;
     let table = MaterialTable::single(material, Interaction::new(e, mu, 0.0)?);
     let domain = Domain::open([-0.01; 3], [0.01; 3])?;
-    let params = DemParameters {
-        gravity: [0.0; 3],
-        contact_model: model,
-        damping_velocity: damping,
-        time_step: match dt {
+    let params = DemParameters::default()
+        .with_gravity([0.0; 3])
+        .with_contact_model(model)
+        .with_damping_velocity(damping)
+        .with_time_step(match dt {
             Some(dt) => TimeStep::Fixed(dt),
             None => TimeStep::Auto,
-        },
-        impact_speed: 0.0,
+        })
+        .with_impact_speed(0.0)
         // a given dt is a deliberate study of the error against dt, beyond the guard
-        rayleigh_fraction: if dt.is_some() { 1.0 } else { 0.2 },
-        hertz_fraction: if dt.is_some() {
+        .with_rayleigh_fraction(if dt.is_some() { 1.0 } else { 0.2 })
+        .with_hertz_fraction(if dt.is_some() {
             1.0
         } else {
-            DemParameters::default().hertz_fraction
-        },
+            DemParameters::default().hertz_fraction()
+        })
         // an isolated impact: one guard evaluation at the start is enough
-        guard_interval: u64::MAX,
-        ..DemParameters::default()
-    };
+        .with_guard_interval(u64::MAX);
     let mut sys = DemSystem::new(table, domain, params)?;
     let estimate = analytic_hertz_duration(partner, normal_speed.max(1e-6));
     // start with a gap crossed in ~0.1 contact durations, so contact begins mid-step
@@ -129,8 +127,10 @@ pub fn single_impact(
         }
     }
     let gap_of = |s: &DemSystem| match partner {
-        Partner::Wall => s.particles.position[0][2] - RADIUS,
-        Partner::Particle => s.particles.position[0][2] - s.particles.position[1][2] - 2.0 * RADIUS,
+        Partner::Wall => s.particles().position[0][2] - RADIUS,
+        Partner::Particle => {
+            s.particles().position[0][2] - s.particles().position[1][2] - 2.0 * RADIUS
+        }
     };
     let mut previous_gap = gap_of(&sys);
     let mut start = None;
@@ -139,15 +139,15 @@ pub fn single_impact(
     while end.is_none() {
         sys.step()?;
         let g = gap_of(&sys);
-        let t = sys.time;
-        let dt_now = sys.dt;
+        let t = sys.time();
+        let dt_now = sys.dt();
         if start.is_none() && g < 0.0 && previous_gap >= 0.0 {
             start = Some(t - dt_now + dt_now * previous_gap / (previous_gap - g));
         } else if start.is_some() && g >= 0.0 && previous_gap < 0.0 {
             end = Some(t - dt_now + dt_now * previous_gap / (previous_gap - g));
         }
         previous_gap = g;
-        if sys.time > limit_time {
+        if sys.time() > limit_time {
             return Err(proppant::Error::Numerical {
                 context: "single_impact".into(),
                 detail: format!("no separation within {limit_time:e} s"),
@@ -156,7 +156,7 @@ pub fn single_impact(
     }
     // one more step so that no contact force acts on the recorded velocities
     sys.step()?;
-    let p = &sys.particles;
+    let p = sys.particles();
     let (vn, vt, spin) = match partner {
         Partner::Wall => (p.velocity[0][2], p.velocity[0][0], p.angular_velocity[0][1]),
         Partner::Particle => (
@@ -174,7 +174,7 @@ pub fn single_impact(
             rebound_tangential_velocity: vt,
             rebound_spin: spin,
         },
-        sys.dt,
+        sys.dt(),
     ))
 }
 
@@ -192,10 +192,7 @@ fn single_impact_setup_dt(
     let material = Material::new(DENSITY, YOUNGS_MODULUS, POISSON_RATIO)?;
     let table = MaterialTable::single(material, Interaction::new(0.5, 0.0, 0.0)?);
     let domain = Domain::open([-0.01; 3], [0.01; 3])?;
-    let params = DemParameters {
-        gravity: [0.0; 3],
-        ..DemParameters::default()
-    };
+    let params = DemParameters::default().with_gravity([0.0; 3]);
     let mut sys = DemSystem::new(table, domain, params)?;
     let v = match partner {
         Partner::Wall => [tangential_speed, 0.0, -normal_speed],
@@ -213,7 +210,7 @@ fn single_impact_setup_dt(
         )?;
     }
     sys.check_time_step()?;
-    Ok(((), sys.dt))
+    Ok(((), sys.dt()))
 }
 
 /// One LIGGGHTS 3.8 single-impact row of reference-data/dem_single_impact_liggghts.csv.
