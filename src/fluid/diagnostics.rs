@@ -1,7 +1,8 @@
 //! Diagnostics: divergence, kinetic energy, flow rate, pressure drop, wall shear.
 
 use super::boundary::FaceBc;
-use super::solver::{FluidSolver, VolumeAveraging};
+use super::parameters::VolumeAveraging;
+use super::state::FluidSolver;
 
 impl FluidSolver {
     /// max |div(alpha u)| over fluid cells [1/s] (div u with volume averaging off);

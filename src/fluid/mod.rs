@@ -7,7 +7,7 @@
 //!   x = origin_x + i h, y = origin_y + (j + 1/2) h, z = origin_z + (k + 1/2) h,
 //!   i in 0..=nx (face i is the left face of cell i); v and w likewise along y and z.
 //!   Pressure, void fraction and momentum source are cell-centred.
-//! - Time step: fractional-step projection (see [`solver`]), second order in space;
+//! - Time step: fractional-step projection (see [`step`]), second order in space;
 //!   explicit Adams-Bashforth 2 advection, viscous term explicit or Crank-Nicolson so
 //!   that dt is CFL-limited (eq 3.9).
 //! - Boundaries: per face ([`FaceBc`]): no-slip (moving) wall, slip, periodic, inlet
@@ -15,22 +15,32 @@
 //!   mean-velocity forcing; a solid-cell mask with no-slip on every solid face.
 //! - Pressure: FFT + tridiagonal where it applies, otherwise multigrid-preconditioned
 //!   CG ([`multigrid`]); tolerance [`Numerics::divergence_tolerance`].
+//!
+//! Layout: the solver's state in [`state`] ([`FluidSolver`]), its settings in
+//! [`parameters`], the stages of a step in [`step`] (predictor, boundary forcing,
+//! pressure, projection, time-step control), the discrete operators the stages share
+//! in [`operators`], and the checkpoint beside the state in [`checkpoint`].
 pub mod boundary;
+pub mod checkpoint;
 pub mod diagnostics;
 pub mod fft_poisson;
 pub mod field;
 pub mod grid;
 pub mod momentum;
 pub mod multigrid;
+pub mod operators;
+pub mod parameters;
 pub mod pressure;
 pub mod sampling;
-pub mod solver;
+pub mod state;
+pub mod step;
 
 pub use boundary::{Boundaries, Face, FaceBc, InletProfile};
 pub use field::StaggeredField;
 pub use grid::Grid;
-pub use pressure::PressureSolverKind;
-pub use solver::{
-    FluidSolver, MeanVelocityForcing, Numerics, ProjectionReport, StepReport, ViscousScheme,
-    VolumeAveraging,
+pub use parameters::{
+    MeanVelocityForcing, Numerics, ViscousScheme, VolumeAveraging, EXPLICIT_VISCOUS_LIMIT,
 };
+pub use pressure::PressureSolverKind;
+pub use state::FluidSolver;
+pub use step::{ProjectionReport, StepReport};

@@ -1,7 +1,7 @@
 //! Sampling the fluid for the couplings: interpolated velocity, cell-centred
 //! velocity, pressure gradient and viscous term.
 
-use super::solver::FluidSolver;
+use super::state::FluidSolver;
 
 impl FluidSolver {
     /// Velocity [m/s] at point `x` [m]: trilinear interpolation of each staggered

@@ -339,8 +339,7 @@ pub fn run_isolated_with(
     // smaller; each step is capped at 0.95 of the solver's bound at the current velocity
     // (measured: at Re = 100 the fixed 0.225 h / U broke the CFL bound within 50 steps).
     let nu = viscosity / density;
-    let dt =
-        (0.225 * h / speed).min(0.95 * crate::fluid::solver::EXPLICIT_VISCOUS_LIMIT * h * h / nu);
+    let dt = (0.225 * h / speed).min(0.95 * crate::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / nu);
     let duration = setup.flow_throughs * e[0] / speed;
     let dynamic = 0.5 * density * speed * speed * PI / 4.0 * diameter * diameter;
     let window = setup.window.max(1);

@@ -28,9 +28,9 @@ pub fn dem_steps_per_fluid_step(
     let limit = fraction * fluid.stable_dt(cfl);
     let nu = fluid.viscosity / fluid.density;
     let h = fluid.grid.h;
-    // Explicit viscous bound h^2 / (16 nu) (fluid::solver::EXPLICIT_VISCOUS_LIMIT).
+    // Explicit viscous bound h^2 / (16 nu) (fluid::EXPLICIT_VISCOUS_LIMIT).
     let viscous =
-        fraction * crate::fluid::solver::EXPLICIT_VISCOUS_LIMIT * h * h / nu.max(f64::MIN_POSITIVE);
+        fraction * crate::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / nu.max(f64::MIN_POSITIVE);
     let limit = limit.min(viscous);
     Ok(((limit / dem.dt).floor() as usize).max(1))
 }

@@ -4,11 +4,12 @@
 //! bit-identically. Geometry, boundaries, masks and solver back-ends are rebuilt
 //! from the scene.
 //!
-//! Compiled as a child module of `fluid::solver` (one `#[path]` line there) since
-//! that state is private. The destructuring lists every field without `..`: a new
-//! field is a compile error here until the checkpoint handles it.
+//! Use: `fluid.encode_state(&mut encoder)` when writing a checkpoint,
+//! `fluid.decode_state(&mut decoder)?` on a solver built from the same scene. The
+//! destructuring lists every field without `..`: a new field is a compile error here
+//! until the checkpoint handles it.
 
-use super::FluidSolver;
+use super::state::FluidSolver;
 use crate::fluid::StaggeredField;
 use crate::io::checkpoint::{Decoder, Encoder};
 use crate::Result;
