@@ -53,14 +53,14 @@ fn bad_inputs_are_refused_with_the_field_named() {
     assert!(s.step(1e-6).unwrap_err().to_string().contains("cfl"));
     s.numerics.cfl = 0.5;
     s.volume_averaging = VolumeAveraging::ModelA;
-    s.void_fraction[3] = 0.0;
+    s.void_fraction_mut()[3] = 0.0;
     assert!(s
         .step(1e-6)
         .unwrap_err()
         .to_string()
         .contains("void_fraction"));
-    s.void_fraction[3] = 1.0;
-    s.momentum_source[1][0] = f64::INFINITY;
+    s.void_fraction_mut()[3] = 1.0;
+    s.momentum_source_mut()[1][0] = f64::INFINITY;
     assert!(s
         .step(1e-6)
         .unwrap_err()
@@ -83,8 +83,10 @@ fn volume_averaged_models_with_uniform_void_fraction() {
     let flow = |model: VolumeAveraging, alpha: f64| {
         let mut s = channel(10, 2, nu);
         s.volume_averaging = model;
-        s.void_fraction.iter_mut().for_each(|a| *a = alpha);
-        s.void_fraction_previous.iter_mut().for_each(|a| *a = alpha);
+        s.void_fraction_mut().iter_mut().for_each(|a| *a = alpha);
+        s.void_fraction_previous_mut()
+            .iter_mut()
+            .for_each(|a| *a = alpha);
         s.gravity = [12.0 * nu * 0.05 / 1e-6, 0.0, 0.0];
         run_to(&mut s, 3.0 * 1e-6 / nu);
         s.flow_rate(0, 0)
@@ -105,12 +107,14 @@ fn changing_void_fraction_enters_continuity() {
         let grid = Grid::new(n, n, n, l / n as f64, [0.0; 3]).unwrap();
         let mut s = FluidSolver::new(grid, Boundaries::triply_periodic(), RHO, 1e-3).unwrap();
         s.volume_averaging = model;
-        s.void_fraction_previous.iter_mut().for_each(|a| *a = 0.8);
+        s.void_fraction_previous_mut()
+            .iter_mut()
+            .for_each(|a| *a = 0.8);
         for k in 0..n {
             for j in 0..n {
                 for i in 0..n {
                     let x = grid.cell_centre(i, j, k);
-                    s.void_fraction[grid.idx(i, j, k)] = 0.8
+                    s.void_fraction_mut()[grid.idx(i, j, k)] = 0.8
                         + 0.05
                             * (2.0 * std::f64::consts::PI * x[0] / l).sin()
                             * (2.0 * std::f64::consts::PI * x[1] / l).cos();
@@ -138,7 +142,9 @@ fn momentum_source_acts_as_a_body_force_density() {
     let mut a = channel(10, 2, nu);
     a.gravity = [g, 0.0, 0.0];
     let mut b = channel(10, 2, nu);
-    b.momentum_source[0].iter_mut().for_each(|v| *v = RHO * g);
+    b.momentum_source_mut()[0]
+        .iter_mut()
+        .for_each(|v| *v = RHO * g);
     run_to(&mut a, 2.0 * 1e-6 / nu);
     run_to(&mut b, 2.0 * 1e-6 / nu);
     let (qa, qb) = (a.flow_rate(0, 0), b.flow_rate(0, 0));

@@ -91,7 +91,7 @@ fn coupling_forces_balance_the_momentum_source_every_step() {
                 for c in 0..grid.cells() {
                     let implicit = if model == CouplingModel::ModelA {
                         model_a_implicit_reaction(
-                            sim.fluid.void_fraction[c],
+                            sim.fluid.void_fraction()[c],
                             sim.fluid.pressure_gradient(c),
                             sim.fluid.viscous_term(c),
                         )
@@ -99,7 +99,7 @@ fn coupling_forces_balance_the_momentum_source_every_step() {
                         [0.0; 3]
                     };
                     for d in 0..3 {
-                        let f = (sim.fluid.momentum_source[d][c] + implicit[d]) * vc;
+                        let f = (sim.fluid.momentum_source()[d][c] + implicit[d]) * vc;
                         on_fluid[d] += f;
                         scale = scale.max(f.abs());
                     }
@@ -241,9 +241,9 @@ fn removed_particles_do_not_enter_d_alpha_dt() {
             removed |= sim.dem.particles.len() < 2;
             let change: f64 = sim
                 .fluid
-                .void_fraction
+                .void_fraction()
                 .iter()
-                .zip(&sim.fluid.void_fraction_previous)
+                .zip(sim.fluid.void_fraction_previous())
                 .map(|(a, b)| a - b)
                 .sum();
             assert!(

@@ -24,9 +24,9 @@ use crate::{Error, Result};
 pub struct FluidSolver {
     pub grid: Grid,
     /// Fluid density rho_f [kg/m^3].
-    pub density: f64,
+    pub(super) density: f64,
     /// Dynamic viscosity mu [Pa s].
-    pub viscosity: f64,
+    pub(super) viscosity: f64,
     /// Gravity [m/s^2]; enters as rho_f alpha_f g (seed eqs 3.18-3.19).
     pub gravity: [f64; 3],
     /// Face velocities [m/s]: `velocity[0]` = u on x faces, `[1]` = v, `[2]` = w.
@@ -34,12 +34,12 @@ pub struct FluidSolver {
     /// Cell-centred pressure [Pa] (kinematic p times rho: true pressure), index `grid.idx`.
     pub p: Vec<f64>,
     /// Cell-centred fluid volume fraction alpha_f (default 1).
-    pub void_fraction: Vec<f64>,
+    pub(super) void_fraction: Vec<f64>,
     /// alpha_f of the previous step, for d(alpha_f)/dt in eq 3.17 (updated by `step`).
-    pub void_fraction_previous: Vec<f64>,
+    pub(super) void_fraction_previous: Vec<f64>,
     /// Cell-centred force density [N/m^3] added to the momentum right-hand side
     /// (the coupling writes -F_p here).
-    pub momentum_source: [Vec<f64>; 3],
+    pub(super) momentum_source: [Vec<f64>; 3],
     pub volume_averaging: VolumeAveraging,
     pub numerics: Numerics,
     /// Simulated time [s].
@@ -152,6 +152,80 @@ impl FluidSolver {
     /// z-face velocity w [m/s] (`velocity[2]`).
     pub fn w(&self) -> &StaggeredField {
         &self.velocity[2]
+    }
+
+    /// Fluid density rho_f [kg/m^3].
+    pub fn density(&self) -> f64 {
+        self.density
+    }
+
+    /// Dynamic viscosity mu [Pa s].
+    pub fn viscosity(&self) -> f64 {
+        self.viscosity
+    }
+
+    /// Cell-centred fluid volume fraction alpha_f, index `grid.idx` (default 1).
+    pub fn void_fraction(&self) -> &[f64] {
+        &self.void_fraction
+    }
+
+    /// alpha_f to be written in place by a coupling (one value per cell).
+    pub fn void_fraction_mut(&mut self) -> &mut [f64] {
+        &mut self.void_fraction
+    }
+
+    /// Set alpha_f from one value per cell (checked at the next step: (0, 1] with
+    /// volume averaging).
+    pub fn set_void_fraction(&mut self, alpha: &[f64]) -> Result<()> {
+        if alpha.len() != self.void_fraction.len() {
+            return Err(Error::invalid(
+                "fluid.void_fraction length",
+                alpha.len(),
+                format!("one value per cell: {}", self.void_fraction.len()),
+            ));
+        }
+        self.void_fraction.copy_from_slice(alpha);
+        Ok(())
+    }
+
+    /// alpha_f of the previous step, from which the step takes d(alpha_f)/dt (eq 3.17).
+    pub fn void_fraction_previous(&self) -> &[f64] {
+        &self.void_fraction_previous
+    }
+
+    /// The previous step's alpha_f, to be written in place by a coupling.
+    pub fn void_fraction_previous_mut(&mut self) -> &mut [f64] {
+        &mut self.void_fraction_previous
+    }
+
+    /// Cell-centred force density [N/m^3] added to the momentum right-hand side, per
+    /// component (the coupling writes -F_p here).
+    pub fn momentum_source(&self) -> &[Vec<f64>; 3] {
+        &self.momentum_source
+    }
+
+    /// The momentum source to be written in place by a coupling (keep one value per
+    /// cell in each component).
+    pub fn momentum_source_mut(&mut self) -> &mut [Vec<f64>; 3] {
+        &mut self.momentum_source
+    }
+
+    /// Bytes held by the main per-cell arrays (velocity, pressure, void fractions,
+    /// momentum source).
+    pub fn main_array_bytes(&self) -> usize {
+        8 * (self
+            .velocity
+            .iter()
+            .map(|v| v.data.capacity())
+            .sum::<usize>()
+            + self.p.capacity()
+            + self.void_fraction.capacity()
+            + self.void_fraction_previous.capacity()
+            + self
+                .momentum_source
+                .iter()
+                .map(|v| v.capacity())
+                .sum::<usize>())
     }
 
     /// Copy alpha_f into the previous-step copy (d alpha/dt = 0 on the next step), e.g.

@@ -595,14 +595,7 @@ pub fn build_fluid(scene: &Scene, file: &str) -> Result<Option<FluidSolver>> {
 /// Bytes held by the fluid's main per-cell arrays (velocity, pressure, void fraction,
 /// momentum source).
 fn fluid_bytes(f: &FluidSolver) -> usize {
-    8 * (f.velocity.iter().map(|v| v.data.capacity()).sum::<usize>()
-        + f.p.capacity()
-        + f.void_fraction.capacity()
-        + f.void_fraction_previous.capacity()
-        + f.momentum_source
-            .iter()
-            .map(|v| v.capacity())
-            .sum::<usize>())
+    f.main_array_bytes()
 }
 
 /// Build the solver objects of a validated scene read from `file` (which names the

@@ -204,7 +204,7 @@ impl Outputs {
                 &[
                     DataArray::Vector("velocity", &velocity),
                     DataArray::Scalar("pressure", &f.p),
-                    DataArray::Scalar("void_fraction", &f.void_fraction),
+                    DataArray::Scalar("void_fraction", f.void_fraction()),
                     DataArray::Scalar("solid", &solid),
                 ],
             )?;

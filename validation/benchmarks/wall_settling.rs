@@ -268,7 +268,7 @@ pub fn stokes_ratio(setup: StokesSetup) -> Result<StokesRun> {
     let force = share * result.diagnostics[0].force[2];
     // The mean pressure gradient -rho G on the sphere's volume (the form of eq 3.34).
     let volume = PI / 6.0 * DIAMETER.powi(3);
-    let gradient_force = fluid.density * fluid.forcing_acceleration() * volume;
+    let gradient_force = fluid.density() * fluid.forcing_acceleration() * volume;
     // Stokes drag 3 pi mu d U over the measured drag.
     let stokes = 3.0 * PI * viscosity * DIAMETER * speed;
     Ok(StokesRun {

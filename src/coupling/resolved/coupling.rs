@@ -229,7 +229,7 @@ impl IbCoupling {
                     faces.points.retain(|p| free_faces[p.index]);
                 }
             });
-        let density = fluid.density;
+        let density = fluid.density();
         let h = fluid.grid.h;
         self.exchange
             .iter_mut()
@@ -297,7 +297,7 @@ impl IbCoupling {
                 viscous_force: std::array::from_fn(|d| force[d] - pressure[d]),
                 torque,
                 buoyancy: buoyancy(r, density, self.gravity),
-                reynolds: particle_reynolds(density, fluid.viscosity, 2.0 * r, slip),
+                reynolds: particle_reynolds(density, fluid.viscosity(), 2.0 * r, slip),
             };
             self.previous[i] = Some(motion);
         }

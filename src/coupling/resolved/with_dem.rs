@@ -26,7 +26,7 @@ pub fn dem_steps_per_fluid_step(
 ) -> Result<usize> {
     crate::error::require_positive("dem.dt", dem.dt)?;
     let limit = fraction * fluid.stable_dt(cfl);
-    let nu = fluid.viscosity / fluid.density;
+    let nu = fluid.viscosity() / fluid.density();
     let h = fluid.grid.h;
     // Explicit viscous bound h^2 / (16 nu) (fluid::EXPLICIT_VISCOUS_LIMIT).
     let viscous =

@@ -15,8 +15,8 @@ impl FluidPhase for FluidSolver {
     }
     fn properties(&self) -> FluidProperties {
         FluidProperties {
-            density: self.density,
-            viscosity: self.viscosity,
+            density: self.density(),
+            viscosity: self.viscosity(),
             gravity: self.gravity,
         }
     }
@@ -36,13 +36,13 @@ impl FluidPhase for FluidSolver {
         FluidSolver::viscous_term(self, cell)
     }
     fn void_fraction_mut(&mut self) -> &mut [f64] {
-        &mut self.void_fraction
+        FluidSolver::void_fraction_mut(self)
     }
     fn momentum_source_mut(&mut self) -> &mut [Vec<f64>; 3] {
-        &mut self.momentum_source
+        FluidSolver::momentum_source_mut(self)
     }
     fn previous_void_fraction_mut(&mut self) -> Option<&mut [f64]> {
-        Some(&mut self.void_fraction_previous)
+        Some(FluidSolver::void_fraction_previous_mut(self))
     }
 }
 
@@ -89,7 +89,7 @@ fn initialise_hydrostatic_pressure(fluid: &mut FluidSolver) {
                 let mut p = 0.0;
                 for d in 0..3 {
                     // measured from the far corner, so p >= 0 for gravity along -axis
-                    p += fluid.density * g[d] * (x[d] - grid.origin[d] - top[d]);
+                    p += fluid.density() * g[d] * (x[d] - grid.origin[d] - top[d]);
                 }
                 fluid.p[grid.idx(i, j, k)] = p;
             }
@@ -131,9 +131,7 @@ impl CoupledSimulation {
         initialise_hydrostatic_pressure(&mut fluid);
         let mut coupling = UnresolvedCoupling::new(settings)?;
         coupling.evaluate(&mut fluid, &mut dem)?;
-        fluid
-            .void_fraction_previous
-            .copy_from_slice(&fluid.void_fraction);
+        fluid.reset_void_fraction_history();
         Ok(Self {
             fluid,
             dem,
@@ -178,7 +176,7 @@ impl CoupledSimulation {
             let vc = self.fluid.grid.cell_volume();
             for c in 0..self.fluid.grid.cells() {
                 let r = super::forces::model_a_implicit_reaction(
-                    self.fluid.void_fraction[c],
+                    self.fluid.void_fraction()[c],
                     self.fluid.pressure_gradient(c),
                     self.fluid.viscous_term(c),
                 );
@@ -215,7 +213,7 @@ impl CoupledSimulation {
     /// periodic faces counted once).
     pub fn fluid_momentum(&self) -> [f64; 3] {
         let g = self.fluid.grid;
-        let vol = g.cell_volume() * self.fluid.density;
+        let vol = g.cell_volume() * self.fluid.density();
         let n = [g.nx, g.ny, g.nz];
         std::array::from_fn(|d| {
             let f = &self.fluid.velocity[d];
