@@ -183,7 +183,7 @@ impl IbCoupling {
                     faces.points.retain(|p| free_faces[p.index]);
                 }
             });
-        let density = fluid.density;
+        let density = fluid.density();
         let h = fluid.grid.h;
         self.exchange
             .iter_mut()
@@ -248,7 +248,7 @@ impl IbCoupling {
                 torque,
                 buoyancy: buoyancy(r, density, self.gravity),
                 // NaN (not an error) for a non-finite slip, as the diagnostics report it.
-                reynolds: particle_reynolds(density, 2.0 * r, slip_speed, fluid.viscosity)
+                reynolds: particle_reynolds(density, 2.0 * r, slip_speed, fluid.viscosity())
                     .unwrap_or(f64::NAN),
             };
             self.previous[i] = Some(motion);
