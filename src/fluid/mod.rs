@@ -14,7 +14,8 @@
 //!   (uniform / parabolic / field), zero-gradient outlet, fixed pressure; plus
 //!   mean-velocity forcing; a solid-cell mask with no-slip on every solid face.
 //! - Pressure: FFT + tridiagonal where it applies, otherwise multigrid-preconditioned
-//!   CG ([`multigrid`]); tolerance [`Numerics::divergence_tolerance`].
+//!   CG ([`multigrid`], coarsest level by a direct sparse Cholesky solve,
+//!   [`coarse_direct`]); tolerance [`Numerics::divergence_tolerance`].
 //!
 //! Layout: the solver's state in [`state`] ([`FluidSolver`]), its settings in
 //! [`parameters`], the stages of a step in [`step`] (predictor, boundary forcing,
@@ -22,6 +23,7 @@
 //! in [`operators`], and the checkpoint beside the state in [`checkpoint`].
 pub mod boundary;
 pub mod checkpoint;
+pub mod coarse_direct;
 pub mod diagnostics;
 pub mod fft_poisson;
 pub mod field;

@@ -14,12 +14,20 @@
 //! coarsening never creates a floating (singular) island of cells. Smoother: red-black
 //! Gauss-Seidel, V(2,2), forward colour order before the coarse correction and
 //! the exact reverse after it (a symmetric preconditioner). Restriction averages
-//! the 8 (or fewer) children, prolongation is piecewise constant. Coarsest level:
-//! Jacobi-preconditioned CG.
+//! the 8 (or fewer) children, prolongation is piecewise constant. Coarsest level: a
+//! direct sparse Cholesky solve ([`super::coarse_direct`]), factorised once when the
+//! coefficients are set; on a singular problem (no Dirichlet face) one cell is pinned
+//! and the mean removed. Where the coarsest level is larger than
+//! [`DIRECT_COARSE_MAX_CELLS`] or not positive definite once pinned (a floating island),
+//! it is solved by Jacobi-preconditioned CG to 1e-8 relative instead.
 
 #![allow(clippy::needless_range_loop)] // stencil loops index several arrays by cell
 
+use super::coarse_direct::CoarseCholesky;
 use crate::{Error, Result};
+
+/// Largest coarsest level (cells) factorised for the direct coarse solve.
+pub const DIRECT_COARSE_MAX_CELLS: usize = 32_768;
 
 /// The fine-level definition of a Poisson problem.
 #[derive(Debug, Clone)]
@@ -226,6 +234,65 @@ impl Level {
         self.offdiag(x, i, j, k)
     }
 
+    /// The entries (row cell, column cell, value) of A on the active cells: the diagonal
+    /// and minus the weight of every real neighbour (as [`Self::offdiag`]; a periodic
+    /// neighbour met twice appears twice).
+    fn matrix_entries(&self) -> Vec<(usize, usize, f64)> {
+        let [nx, ny, nz] = self.n;
+        let nxy = nx * ny;
+        let (wx, wy, wz) = (&self.w[0], &self.w[1], &self.w[2]);
+        let mut out = Vec::with_capacity(7 * self.cells());
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = i + nx * (j + ny * k);
+                    if self.diag[c] <= 0.0 {
+                        continue;
+                    }
+                    let fx = i + (nx + 1) * (j + ny * k);
+                    let fy = i + nx * (j + (ny + 1) * k);
+                    out.push((c, c, self.diag[c]));
+                    let mut nb = |w: f64, other: usize| {
+                        if w != 0.0 {
+                            out.push((c, other, -w));
+                        }
+                    };
+                    if i > 0 {
+                        nb(wx[fx], c - 1);
+                    } else if self.periodic[0] {
+                        nb(wx[fx], c + nx - 1);
+                    }
+                    if i + 1 < nx {
+                        nb(wx[fx + 1], c + 1);
+                    } else if self.periodic[0] {
+                        nb(wx[fx + 1], c + 1 - nx);
+                    }
+                    if j > 0 {
+                        nb(wy[fy], c - nx);
+                    } else if self.periodic[1] {
+                        nb(wy[fy], c + nx * (ny - 1));
+                    }
+                    if j + 1 < ny {
+                        nb(wy[fy + nx], c + nx);
+                    } else if self.periodic[1] {
+                        nb(wy[fy + nx], c - nx * (ny - 1));
+                    }
+                    if k > 0 {
+                        nb(wz[c], c - nxy);
+                    } else if self.periodic[2] {
+                        nb(wz[c], c + nxy * (nz - 1));
+                    }
+                    if k + 1 < nz {
+                        nb(wz[c + nxy], c + nxy);
+                    } else if self.periodic[2] {
+                        nb(wz[c + nxy], c - nxy * (nz - 1));
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// out = A x.
     fn apply(&self, x: &[f64], out: &mut [f64]) {
         let [nx, ny, nz] = self.n;
@@ -401,7 +468,7 @@ struct RowOffsets {
 }
 
 /// Multigrid-preconditioned flexible CG for one [`PoissonSystem`].
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct MultigridSolver {
     levels: Vec<Level>,
     /// No face fixes phi: A is singular (constants), b is made zero-mean.
@@ -414,6 +481,8 @@ pub struct MultigridSolver {
     p: Vec<f64>,
     q: Vec<f64>,
     coarse: [Vec<f64>; 4],
+    /// Factorised coarsest level (None: the CG coarse solve).
+    coarse_direct: Option<CoarseCholesky>,
 }
 
 impl MultigridSolver {
@@ -463,6 +532,7 @@ impl MultigridSolver {
             p: vec![0.0; cells],
             q: vec![0.0; cells],
             coarse: std::array::from_fn(|_| vec![0.0; cells_coarse]),
+            coarse_direct: None,
         };
         s.set_coefficients(&system.beta)?;
         Ok(s)
@@ -521,7 +591,24 @@ impl MultigridSolver {
             coarsen_coefficients(&fine[l - 1], &mut coarse[0]);
             coarse[0].finish();
         }
+        self.coarse_direct = self.factorise_coarsest();
         Ok(())
+    }
+
+    /// The direct solver of the coarsest level, if it is small enough and positive
+    /// definite on its active cells (one cell pinned on a singular problem).
+    fn factorise_coarsest(&self) -> Option<CoarseCholesky> {
+        let lvl = self.levels.last().expect("a level");
+        let cells = lvl.cells();
+        if cells > DIRECT_COARSE_MAX_CELLS {
+            return None;
+        }
+        let mut excluded: Vec<bool> = lvl.diag.iter().map(|&d| d <= 0.0).collect();
+        if self.singular {
+            let pin = excluded.iter().position(|&e| !e)?;
+            excluded[pin] = true;
+        }
+        CoarseCholesky::new(cells, &lvl.matrix_entries(), &excluded)
     }
 
     /// `out = A x` on the fine level.
@@ -664,8 +751,25 @@ impl MultigridSolver {
         }
     }
 
-    /// Jacobi-PCG on the coarsest level to 1e-8 relative (or 500 iterations).
+    /// The coarsest level: direct solve if factorised, else [`Self::coarsest_cg`].
     fn coarsest_solve(&mut self) {
+        let singular = self.singular;
+        let Some(direct) = self.coarse_direct.as_mut() else {
+            self.coarsest_cg();
+            return;
+        };
+        let lvl = self.levels.last_mut().expect("a level");
+        if singular {
+            remove_mean(&mut lvl.b, &lvl.diag);
+        }
+        direct.solve(&lvl.b, &mut lvl.x);
+        if singular {
+            remove_mean(&mut lvl.x, &lvl.diag);
+        }
+    }
+
+    /// Jacobi-PCG on the coarsest level to 1e-8 relative (or 500 iterations).
+    fn coarsest_cg(&mut self) {
         let singular = self.singular;
         let lvl = self.levels.last_mut().expect("a level");
         let cells = lvl.cells();
@@ -920,6 +1024,51 @@ mod tests {
             rep.rhs_norm
         );
         assert!(rep.iterations <= max_its);
+    }
+
+    /// The direct coarse solve leaves the multigrid result as the CG coarse solve had it:
+    /// the same iterations (residual reduction) and the same solution within the
+    /// solver tolerance, on a Dirichlet, a singular Neumann and an all-periodic problem.
+    #[test]
+    fn direct_coarse_solve_matches_the_iterative_one() {
+        for sys in [
+            system([32, 32, 32], [false; 3], true),
+            system([16, 32, 8], [false; 3], false),
+            system([16, 16, 16], [true; 3], false),
+            system([24, 20, 1], [true, false, true], false),
+        ] {
+            let cells = sys.n.iter().product::<usize>();
+            let b: Vec<f64> = (0..cells)
+                .map(|c| ((c * 7919) % 113) as f64 / 113.0 - 0.5 + (c as f64 * 0.01).sin())
+                .collect();
+            let tol = Tolerance {
+                relative: 1e-10,
+                absolute: 0.0,
+                max_iterations: 100,
+            };
+            let mut direct = MultigridSolver::new(&sys).unwrap();
+            assert!(direct.coarse_direct.is_some(), "{:?}", sys.n);
+            let mut iterative = MultigridSolver::new(&sys).unwrap();
+            iterative.coarse_direct = None;
+            let mut x_direct = vec![0.0; cells];
+            let mut x_iterative = vec![0.0; cells];
+            let rd = direct.solve(&b, &mut x_direct, tol).unwrap();
+            let ri = iterative.solve(&b, &mut x_iterative, tol).unwrap();
+            assert!(
+                rd.iterations <= ri.iterations,
+                "{:?}: {rd:?} vs {ri:?}",
+                sys.n
+            );
+            assert!(rd.residual <= 1e-10 * rd.rhs_norm);
+            // both solve A x = b to 1e-10 relative residual: their difference is
+            // bounded by that residual over the smallest eigenvalue of A
+            let scale = x_iterative.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let diff = x_direct
+                .iter()
+                .zip(&x_iterative)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(diff <= 1e-8 * scale, "{:?}: {diff} vs {scale}", sys.n);
+        }
     }
 
     #[test]
