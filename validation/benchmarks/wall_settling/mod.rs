@@ -39,8 +39,8 @@ const QUICK_NOTE: &str = "Quick tier: Stokes limit, default quadratic and option
      series is ~3 % off the exact value there; the gap rounds up to 9 and 10 half-gap cells at 8.8 \
      and 9.6 cells per diameter, so d/a = 0.489 and 0.48 there, compared at the realised value), \
      at 8, 8.8 and 9.6 cells per diameter (half gap 10, 11, 12 cells at d/a = 0.4: exactly 0.4), \
-     box Lx = 2.1a, Lz = 1.1a (within 0.1 % of Lx = 4.2-4.9a; see the module doc for the box \
-     study), half gap meshed. \
+     box Lx = 2.1a, Lz = 1.1a (within 0.1 % of Lx = 4.2-4.9a; see validation/benchmarks/wall_settling/README.md \
+     for the box study), half gap meshed. \
      Mesh-independence proxy (not gated; the seed's x/d = 0.1 vs 0.05 is in the full tier): compare \
      the x/d = 0.125 and 0.1042 rows. Full tier: d/a = 0.3-0.9 at x/d = 0.125, 0.1, 0.05 in \
      the same box, and the Re_p ~ 7 free-settling rows.";
