@@ -393,9 +393,8 @@ pub fn build_dem(scene: &Scene, file: &str, scene_dir: &Path) -> Result<Option<D
         let group = place_group(g, k, &scene.domain, &placed, file)?;
         let material = material_id(scene, &g.material);
         for p in &group {
-            sys.add_particle(
-                ParticleInit::at(p.position, p.radius, material).with_velocity(g.velocity),
-            )?;
+            let init = ParticleInit::at(p.position, p.radius, material).with_velocity(g.velocity);
+            sys.add_particle(if g.fixed { init.fixed() } else { init })?;
         }
         placed.extend(group);
     }

@@ -299,6 +299,7 @@ mod tests {
             positions: vec![],
             velocity: [0.0; 3],
             seed: 1,
+            fixed: false,
         }
     }
 

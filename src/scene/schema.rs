@@ -189,6 +189,15 @@ pub struct ParticleGroup {
     /// RNG seed for random placement.
     #[serde(default)]
     pub seed: u64,
+    /// Immobile particles (e.g. fixed spheres in a stream, a fixed bed): they never move
+    /// (no force or torque moves them) but take part in contacts and, in a coupled scene,
+    /// in the fluid forces as spheres at rest. Their `velocity` must be zero.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub fixed: bool,
+}
+
+fn is_false(value: &bool) -> bool {
+    !*value
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

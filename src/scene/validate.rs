@@ -215,6 +215,13 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
             }
         }
         c.finite3(&f("velocity"), g.velocity)?;
+        if g.fixed && g.velocity != [0.0; 3] {
+            return Err(c.err(
+                &f("velocity"),
+                format!("{:?} with fixed = true", g.velocity),
+                "[0.0, 0.0, 0.0]: a fixed particle does not move",
+            ));
+        }
         match g.placement {
             Placement::Explicit => {
                 if g.positions.is_empty() {
