@@ -7,37 +7,7 @@
 use proppant::scene::{build, Scene};
 use std::path::Path;
 
-const BASE: &str = r#"
-[domain]
-size = [4e-3, 2e-3, 4e-3]
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.5
-[[particles]]
-material = "sand"
-diameter = 3e-4
-placement = "lattice"
-count = 10
-region = { min = [0.0, 0.8e-3, 1.0e-3], max = [4e-3, 1.2e-3, 3.9e-3] }
-[[walls]]
-type = "rough-fracture"
-fractal_dimension = 2.25
-rms_height = 7e-5
-aperture = 0.8e-3
-element_size = 1e-4
-material = "sand"
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "sand"
-[time]
-end = 0.01
-"#;
+const BASE: &str = include_str!("fixtures/bad_input_base.toml");
 
 /// The error of `BASE` with `from` replaced by `to`, from parsing or building.
 fn error_of(from: &str, to: &str) -> String {

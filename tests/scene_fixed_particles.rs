@@ -6,33 +6,7 @@ use proppant::scene::{build, Scene};
 use std::path::Path;
 
 /// A 0.5 mm grain dropped from 1.5 mm above a fixed grain of the same size, no walls.
-const STACK: &str = r#"
-name = "grain on a fixed grain"
-gravity = [0.0, 0.0, -9.81]
-[domain]
-size = [4e-3, 4e-3, 4e-3]
-particle_boundary = ["reflect", "reflect", "reflect"]
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.9
-friction = 0.6
-[[particles]]
-material = "sand"
-diameter = 5e-4
-placement = "explicit"
-positions = [[2e-3, 2e-3, 1e-3]]
-fixed = true
-[[particles]]
-material = "sand"
-diameter = 5e-4
-placement = "explicit"
-positions = [[2e-3, 2e-3, 2.5e-3]]
-[time]
-end = 0.05
-"#;
+const STACK: &str = include_str!("fixtures/grain_on_fixed_grain.toml");
 
 #[test]
 fn a_fixed_grain_stays_put_and_the_dropped_grain_rebounds_off_it() {

@@ -4,61 +4,7 @@
 use proppant::scene::Scene;
 use proptest::prelude::*;
 
-const BASE: &str = r#"
-[domain]
-size = [8e-3, 8e-3, 24e-3]
-particle_boundary = ["periodic", "periodic", "destroy"]
-[fluid]
-density = 1000.0
-viscosity = 0.003
-cell_size = 1.6e-3
-[fluid.boundary]
-x_min = { type = "periodic" }
-x_max = { type = "periodic" }
-y_min = { type = "periodic" }
-y_max = { type = "periodic" }
-z_min = { type = "no-slip" }
-z_max = { type = "no-slip" }
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.051
-friction = 0.6
-[[particles]]
-material = "sand"
-diameter = 5e-4
-placement = "random"
-volume_fraction = 0.1
-seed = 3
-[[walls]]
-type = "rough-fracture"
-fractal_dimension = 2.25
-rms_height = 1e-4
-aperture = 4e-3
-element_size = 3.2e-3
-seed = 2
-material = "sand"
-smoothing_passes = 1
-smoothing_factor = 0.5
-[[walls]]
-type = "stl"
-path = "floor.stl"
-material = "sand"
-scale = 1e-3
-translation = [0.0, 0.0, -1e-3]
-velocity = [0.0, 0.0, 0.0]
-[coupling]
-type = "unresolved"
-model = "A"
-drag = "difelice"
-void_fraction = "divided"
-interval = 100
-[time]
-end = 0.5
-dem_dt = 2e-7
-"#;
+const BASE: &str = include_str!("fixtures/fuzz_base.toml");
 
 #[test]
 fn base_scene_is_valid() {
@@ -108,28 +54,7 @@ proptest! {
     }
 }
 
-const STL_SCENE: &str = r#"
-[domain]
-size = [8e-3, 8e-3, 8e-3]
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.6
-[[particles]]
-material = "sand"
-diameter = 5e-4
-placement = "explicit"
-positions = [[4e-3, 4e-3, 4.5e-3]]
-[[walls]]
-type = "stl"
-path = "wall.stl"
-material = "sand"
-[time]
-end = 0.01
-"#;
+const STL_SCENE: &str = include_str!("fixtures/stl_wall_drop.toml");
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]

@@ -6,50 +6,7 @@
 use proppant::scene::{build, run_scene, RunOptions, Scene, Simulation};
 use std::path::{Path, PathBuf};
 
-const SCENE: &str = r#"
-name = "restart test"
-[domain]
-size = [4e-3, 4e-3, 8e-3]
-particle_boundary = ["periodic", "reflect", "reflect"]
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.6
-[[materials]]
-name = "steel"
-density = 7800.0
-youngs_modulus = 2e7
-poisson_ratio = 0.28
-restitution = 0.8
-friction = 0.3
-[[particles]]
-material = "sand"
-diameter_range = [4e-4, 5e-4]
-placement = "lattice"
-volume_fraction = 0.3
-region = { min = [0.0, 0.0, 0.3e-3], max = [4e-3, 4e-3, 2.5e-3] }
-velocity = [0.05, 0.0, -0.2]
-seed = 5
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "steel"
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 7.5e-3]
-normal = [0.0, 0.0, -1.0]
-material = "sand"
-velocity = [0.0, 0.0, -0.1]
-[time]
-end = 0.02
-[output]
-every = 1000
-vtk = false
-"#;
+const SCENE: &str = include_str!("fixtures/restart_two_materials.toml");
 
 fn scene() -> Scene {
     Scene::from_toml_str(SCENE, "restart.toml").unwrap()

@@ -22,35 +22,7 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
-const ROUGH: &str = r#"
-name = "one grain on a rough fracture face"
-gravity = [0.0, -9.81, 0.0]
-[domain]
-size = [2e-3, 2e-3, 2e-3]
-particle_boundary = ["periodic", "reflect", "periodic"]
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.3
-friction = 0.5
-[[particles]]
-material = "sand"
-diameter = 4e-4
-placement = "explicit"
-positions = [[1.0e-3, 1.0e-3, 1.0e-3]]
-[[walls]]
-type = "rough-fracture"
-fractal_dimension = 2.25
-rms_height = 5e-5
-aperture = 1.2e-3
-element_size = 1e-4
-seed = 3
-material = "sand"
-[time]
-end = 0.2
-"#;
+const ROUGH: &str = include_str!("fixtures/rough_fracture_grain.toml");
 
 /// Height (y) of the lower / upper face's element under (x, z), from the same
 /// generator the builder uses.
@@ -142,33 +114,9 @@ fn a_particle_crossing_the_periodic_seam_of_a_rough_face_stays_in_the_fracture()
     assert!(crossed, "the grain crossed the periodic seam");
 }
 
-const DROP: &str = r#"
-name = "rebound drop"
-[domain]
-size = [8e-3, 8e-3, 8e-3]
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.9
-friction = 0.6
-[[particles]]
-material = "sand"
-diameter = 5e-4
-placement = "explicit"
-positions = [[4e-3, 4e-3, 4.5e-3]]
-[time]
-end = 0.08
-"#;
+const DROP: &str = include_str!("fixtures/drop_without_walls.toml");
 
-const PLANE: &str = r#"
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "sand"
-"#;
+const PLANE: &str = include_str!("fixtures/plane_wall_fragment.toml");
 
 /// A flat square at z = 1 (file units mm), -1 .. 9 mm in x and y: two triangles.
 const SQUARE_MM: &str = "solid floor
