@@ -50,9 +50,21 @@ fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
-/// Check every range a scene can get wrong. `file` names the scene in messages.
+/// Check every range a scene can get wrong, section by section in the order of the file.
+/// `file` names the scene in messages.
 pub fn validate(scene: &Scene, file: &str) -> Result<()> {
     let c = Checker { file };
+    validate_domain(&c, scene)?;
+    let names = validate_materials(&c, scene)?;
+    validate_fluid(&c, scene)?;
+    let (smallest_diameter, largest_diameter) = validate_particles(&c, scene, &names)?;
+    validate_walls(&c, scene, &names, largest_diameter)?;
+    validate_coupling(&c, scene, smallest_diameter)?;
+    validate_time_and_output(&c, scene)
+}
+
+/// `[domain]`, `gravity` and `[dem]`.
+fn validate_domain(c: &Checker, scene: &Scene) -> Result<()> {
     let d = &scene.domain;
     for (a, name) in ["domain.size[0]", "domain.size[1]", "domain.size[2]"]
         .iter()
@@ -63,9 +75,14 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
     c.finite3("domain.origin", d.origin)?;
     c.finite3("gravity", scene.gravity)?;
     if let Some(dem) = &scene.dem {
-        validate_dem(&c, dem)?;
+        validate_dem(c, dem)?;
     }
 
+    Ok(())
+}
+
+/// `[[materials]]`: their ranges and distinct names; returns the names.
+fn validate_materials<'s>(c: &Checker, scene: &'s Scene) -> Result<Vec<&'s str>> {
     let mut names: Vec<&str> = Vec::new();
     for (k, m) in scene.materials.iter().enumerate() {
         let f = |s: &str| format!("materials[{k}].{s}");
@@ -96,18 +113,25 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
             ));
         }
     }
-    let material_known = |field: &str, name: &str| -> Result<()> {
-        if names.contains(&name) {
-            Ok(())
-        } else {
-            Err(c.err(
-                field,
-                name,
-                &format!("one of the [[materials]] names {names:?}"),
-            ))
-        }
-    };
+    Ok(names)
+}
 
+/// Refuse a material name that no `[[materials]]` entry has.
+fn material_known(c: &Checker, names: &[&str], field: &str, name: &str) -> Result<()> {
+    if names.contains(&name) {
+        Ok(())
+    } else {
+        Err(c.err(
+            field,
+            name,
+            &format!("one of the [[materials]] names {names:?}"),
+        ))
+    }
+}
+
+/// `[fluid]` and its boundary faces.
+fn validate_fluid(c: &Checker, scene: &Scene) -> Result<()> {
+    let d = &scene.domain;
     if let Some(fl) = &scene.fluid {
         c.positive("fluid.density", fl.density)?;
         c.positive("fluid.viscosity", fl.viscosity)?;
@@ -169,11 +193,18 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
         }
     }
 
+    Ok(())
+}
+
+/// `[[particles]]` groups; returns the smallest and largest diameters (for the resolved
+/// coupling's cells per diameter and a fracture's aperture).
+fn validate_particles(c: &Checker, scene: &Scene, names: &[&str]) -> Result<(f64, f64)> {
+    let d = &scene.domain;
     let mut smallest_diameter = f64::INFINITY;
     let mut largest_diameter: f64 = 0.0;
     for (k, g) in scene.particles.iter().enumerate() {
         let f = |s: &str| format!("particles[{k}].{s}");
-        material_known(&f("material"), &g.material)?;
+        material_known(c, names, &f("material"), &g.material)?;
         match (g.diameter, g.diameter_range) {
             (Some(dia), None) => {
                 c.positive(&f("diameter"), dia)?;
@@ -257,6 +288,12 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
         }
     }
 
+    Ok((smallest_diameter, largest_diameter))
+}
+
+/// `[[walls]]`.
+fn validate_walls(c: &Checker, scene: &Scene, names: &[&str], largest_diameter: f64) -> Result<()> {
+    let d = &scene.domain;
     for (k, w) in scene.walls.iter().enumerate() {
         let f = |s: &str| format!("walls[{k}].{s}");
         match w {
@@ -266,7 +303,7 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
                 material,
                 velocity,
             } => {
-                material_known(&f("material"), material)?;
+                material_known(c, names, &f("material"), material)?;
                 c.inside(&f("point"), *point, d)?;
                 c.finite3(&f("velocity"), *velocity)?;
                 let n2 = normal.iter().map(|x| x * x).sum::<f64>();
@@ -287,7 +324,7 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
                 smoothing_factor,
                 ..
             } => {
-                material_known(&f("material"), material)?;
+                material_known(c, names, &f("material"), material)?;
                 if !(*smoothing_factor > 0.0 && *smoothing_factor <= 1.0) {
                     return Err(c.err(&f("smoothing_factor"), smoothing_factor, "(0, 1]"));
                 }
@@ -346,7 +383,7 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
                 translation,
                 velocity,
             } => {
-                material_known(&f("material"), material)?;
+                material_known(c, names, &f("material"), material)?;
                 if path.is_empty() {
                     return Err(c.err(&f("path"), "\"\"", "a path to a readable STL file"));
                 }
@@ -357,6 +394,11 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
         }
     }
 
+    Ok(())
+}
+
+/// `[coupling]`, and the resolved coupling's cells per diameter.
+fn validate_coupling(c: &Checker, scene: &Scene, smallest_diameter: f64) -> Result<()> {
     match &scene.coupling {
         Coupling::None => {}
         Coupling::Unresolved { interval, .. } | Coupling::Resolved { interval, .. } => {
@@ -396,6 +438,11 @@ pub fn validate(scene: &Scene, file: &str) -> Result<()> {
         }
     }
 
+    Ok(())
+}
+
+/// `[time]` and `[output]`.
+fn validate_time_and_output(c: &Checker, scene: &Scene) -> Result<()> {
     let t = &scene.time;
     c.positive("time.end", t.end)?;
     if let TimeStep::Fixed(dt) = t.dem_dt {
