@@ -4,8 +4,9 @@
 //! Output: trailing-sphere drag over the isolated-sphere drag from the same solver, domain
 //! and resolution (`L/d=<v>`, metric `drag-ratio`), against the independent finite-element
 //! solution at Re = 54 (`reference-data/tandem_spheres_drag_ratio_Re54_computed.csv`, a
-//! COMPUTED reference); also the seed's normalisation by the Dalla Valle drag (eqs 1.2-1.4),
-//! metric `drag-ratio-dallavalle`. Set-up, references, bars, cost and the measurements:
+//! COMPUTED reference); beside it the absolute drag coefficients of the isolated, leading and
+//! trailing spheres against the FEM (`cd-isolated`, `cd-lead`, `cd-trail`), and the seed's
+//! normalisation by the Dalla Valle drag (eqs 1.2-1.4), metric `drag-ratio-dallavalle`. Set-up, references, bars, cost and the measurements:
 //! `validation/benchmarks/wake_drag/README.md`.
 
 use super::ib_drag_verification::Lateral;
@@ -42,6 +43,28 @@ pub fn references() -> Vec<(f64, f64)> {
         })
         .collect()
 }
+
+/// The FEM table's absolute drag coefficients per spacing: (L/d, Cd_lead, Cd_trail,
+/// Cd_isolated), `reference-data/tandem_spheres_drag_ratio_Re54_computed.csv`.
+pub fn absolute_references() -> Vec<(f64, f64, f64, f64)> {
+    CSV.lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("Re") && !l.trim().is_empty())
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            Some((
+                f[1].parse().ok()?,
+                f[2].parse().ok()?,
+                f[3].parse().ok()?,
+                f[4].parse().ok()?,
+            ))
+        })
+        .collect()
+}
+
+/// Bar on the isolated sphere's absolute Cd against the unbounded FEM value [%] (issue 17).
+const ISOLATED_CD_TOLERANCE_PCT: f64 = 3.0;
+/// Bar on the leading and trailing spheres' absolute Cd against the FEM table [%] (issue 17).
+const PAIR_CD_TOLERANCE_PCT: f64 = 5.0;
 
 /// Box geometry of a tier: (cross-section width, upstream, downstream) in diameters.
 fn geometry(tier: Tier) -> (f64, f64, f64) {
@@ -146,7 +169,9 @@ impl Benchmark for WakeDrag {
         "Two fixed 0.4 mm spheres in line in a uniform stream at Re_p = 54: trailing-sphere drag \
          over the isolated-sphere drag of the same solver and box, against an independent \
          axisymmetric FEM solution (computed reference; the seed's Zhu, Liang & Fan 1994 data \
-         were not found as numbers). Bars (x/d = 0.125): every row within 8 %, mean within 5 %."
+         were not found as numbers), and the absolute drag coefficients beside the ratio. \
+         Bars at every resolution: the ratio within 8 % (issue 7), the isolated Cd within 3 % of \
+         the unbounded FEM, the leading and trailing Cd within 5 % (issue 17)."
     }
     fn references(&self) -> Vec<Reference> {
         vec![Reference::new(
@@ -181,7 +206,20 @@ impl Benchmark for WakeDrag {
         let isolated = drags(tier, cells, None, flow_throughs)?[0];
         let speed = REYNOLDS * VISCOSITY / (DENSITY * DIAMETER);
         let area = PI / 4.0 * DIAMETER * DIAMETER;
-        let cd_isolated = isolated / (0.5 * DENSITY * speed * speed * area);
+        let dynamic_force = 0.5 * DENSITY * speed * speed * area;
+        let cd_isolated = isolated / dynamic_force;
+        let absolute = absolute_references();
+        let fem_isolated = absolute.first().map_or(f64::NAN, |r| r.3);
+        out.measurements.push(
+            Measurement::relative(
+                "isolated",
+                "cd-isolated",
+                cd_isolated,
+                fem_isolated,
+                ISOLATED_CD_TOLERANCE_PCT,
+            )
+            .with_wall_s(start.elapsed().as_secs_f64()),
+        );
         out.notes.push(format!(
             "{}: isolated sphere Cd = {cd_isolated:.4} in the same box ({:.1} s); FEM 1.5105, CGW 1.5080",
             res.label,
@@ -194,7 +232,6 @@ impl Benchmark for WakeDrag {
             * speed
             * speed
             * area;
-        let gated = (cells - 8.0).abs() < 1e-9;
         for (k, &(spacing, reference)) in spacings.iter().enumerate() {
             let case = format!("L/d={spacing}");
             progress.update(&case, (k + 1) as f64 / (spacings.len() + 1) as f64);
@@ -202,21 +239,46 @@ impl Benchmark for WakeDrag {
             let pair = drags(tier, cells, Some(spacing), flow_throughs)?;
             let wall = start.elapsed().as_secs_f64();
             let ratio = pair[1] / isolated;
-            let tolerance = if gated {
-                MAX_TOLERANCE_PCT
-            } else {
-                f64::INFINITY
-            };
             out.measurements.push(
-                Measurement::relative(&case, "drag-ratio", ratio, reference, tolerance)
+                Measurement::relative(&case, "drag-ratio", ratio, reference, MAX_TOLERANCE_PCT)
                     .with_wall_s(wall),
             );
+            // The FEM's absolute drags at this spacing (the ratio alone hides a box that
+            // raises both drags alike).
+            let (fem_lead, fem_trail) = absolute
+                .iter()
+                .find(|r| (r.0 - spacing).abs() < 1e-9)
+                .map_or((f64::NAN, f64::NAN), |r| (r.1, r.2));
             out.measurements.push(
-                Measurement::reported(
+                Measurement::relative(
+                    &case,
+                    "cd-lead",
+                    pair[0] / dynamic_force,
+                    fem_lead,
+                    PAIR_CD_TOLERANCE_PCT,
+                )
+                .with_wall_s(wall),
+            );
+            out.measurements.push(
+                Measurement::relative(
+                    &case,
+                    "cd-trail",
+                    pair[1] / dynamic_force,
+                    fem_trail,
+                    PAIR_CD_TOLERANCE_PCT,
+                )
+                .with_wall_s(wall),
+            );
+            // Trailing drag over the Dalla Valle single-sphere drag (seed eq 1.3), against
+            // the FEM's trailing Cd over the same Dalla Valle Cd.
+            let dalla_valle_cd = dalla_valle / dynamic_force;
+            out.measurements.push(
+                Measurement::relative(
                     &case,
                     "drag-ratio-dallavalle",
                     pair[1] / dalla_valle,
-                    reference,
+                    fem_trail / dalla_valle_cd,
+                    PAIR_CD_TOLERANCE_PCT,
                 )
                 .with_wall_s(wall),
             );
@@ -230,7 +292,7 @@ impl Benchmark for WakeDrag {
         if tier == Tier::Quick {
             out.notes.push(
                 "Quick tier: one spacing (L/d = 2) at the coarsest allowed mesh (8 cells per \
-                 diameter, gated) and at 10 (reported), a 5 d x 5 d cross-section (blockage 3.1 %, shared by the isolated run; \
+                 diameter) and at 10, both gated, a 5 d x 5 d cross-section (blockage 3.1 %, shared by the isolated run; \
                  the ratio is 0.558 at 3 d and 0.521 at 4 d: wall confinement of the wake), \
                  3 d up- and downstream, 1.5 flow-through times; the seed's 5 mm section and \
                  L/d = 1.5-10 at three meshes are the full tier."
