@@ -26,9 +26,23 @@ pub const RL_BAR: f64 = 0.04;
 /// Surface sample spacing [m] (seed: 0.1 mm elements) and RMS height [m] (seed: 0.25 mm).
 pub const SPACING: f64 = 1e-4;
 pub const RMS: f64 = 2.5e-4;
-/// The smallest grid size whose rows are gated (as `fractal-profile` gates at 512 points);
-/// smaller surfaces are reported: their PSD reads up to 0.03 low (256^2, D = 2.1).
+/// The smallest grid size gated at [`PSD_BAR`] / [`RL_BAR`] (as `fractal-profile` gates at
+/// 512 points); smaller surfaces (the seed's own are about 100 points across) are gated at
+/// the seed's own error, [`seed_bars`].
 pub const BAR_SIZE: usize = 512;
+
+/// The seed's own error on its SynFrac surfaces (Table 4.8): the largest |mean - (D-1)|
+/// over the three prescribed D, for the 1-D PSD and for roughness-length (0.04 and 0.03).
+pub fn seed_bars() -> (f64, f64) {
+    SEED_TABLE_4_8
+        .iter()
+        .fold((0.0f64, 0.0f64), |(psd, rl), &(d, seed_psd, seed_rl)| {
+            (
+                psd.max((seed_psd - (d - 1.0)).abs()),
+                rl.max((seed_rl - (d - 1.0)).abs()),
+            )
+        })
+}
 
 /// Surfaces (seeds) per dimension and tier (the issue asks for at least 5).
 pub fn seeds(tier: Tier) -> usize {
@@ -183,7 +197,9 @@ impl Benchmark for FractalSurface {
          the full tier). Every row and every column profile is measured with the estimators of \
          fractal-profile (Welch PSD slope and roughness-length, same settings), and the mean profile \
          dimension over all profiles and seeds is compared with the prescribed D - 1 (seed eq 2.9), \
-         with the (+max / -min) spread, as Table 4.8 of the seed reports for SynFrac surfaces."
+         with the (+max / -min) spread, as Table 4.8 of the seed reports for SynFrac surfaces. \
+         Bars: 0.02 (PSD) and 0.04 (roughness-length) at 512^2 and larger; the seed's own largest \
+         Table 4.8 errors (0.04 and 0.03) below."
     }
 
     fn references(&self) -> Vec<Reference> {
@@ -233,11 +249,12 @@ impl Benchmark for FractalSurface {
             let reference = d - 1.0;
             // The issue's absolute bars |mean - reference| <= 0.02 (PSD) / 0.04 (RL),
             // expressed as the equivalent relative tolerance 100 * bar / reference.
-            let (pt, rt) = if gated {
-                (100.0 * PSD_BAR / reference, 100.0 * RL_BAR / reference)
+            let (psd_bar, rl_bar) = if gated {
+                (PSD_BAR, RL_BAR)
             } else {
-                (f64::INFINITY, f64::INFINITY)
+                seed_bars()
             };
+            let (pt, rt) = (100.0 * psd_bar / reference, 100.0 * rl_bar / reference);
             out.measurements.push(
                 Measurement::relative(case_name(*d), PSD_METRIC, p.mean, reference, pt)
                     .with_wall_s(p.wall_s),
@@ -277,7 +294,14 @@ impl Benchmark for FractalSurface {
         if gated {
             out.notes.push(format!(
                 "Rows at {BAR_SIZE}x{BAR_SIZE} and larger are gated at the issue's bars |mean - (D-1)| <= {PSD_BAR} (PSD) and \
-                 <= {RL_BAR} (roughness-length), written as relative tolerances 100 * bar / (D-1); other sizes are reported."
+                 <= {RL_BAR} (roughness-length), written as relative tolerances 100 * bar / (D-1)."
+            ));
+        } else {
+            let (psd_bar, rl_bar) = seed_bars();
+            out.notes.push(format!(
+                "Rows below {BAR_SIZE}x{BAR_SIZE} (the seed's surfaces are about 100 points across) are gated at the seed's own \
+                 error in Table 4.8, the largest |mean - (D-1)| of its three surfaces: {psd_bar:.2} (PSD) and {rl_bar:.2} \
+                 (roughness-length), written as relative tolerances 100 * bar / (D-1)."
             ));
         }
         let mut fig = Figure::new(
