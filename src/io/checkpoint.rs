@@ -3,8 +3,11 @@
 //! text would need a correctly rounding parser and cannot hold inf or NaN).
 //!
 //! Layout: the magic `PROPPANT-CHECKPOINT`, a format version (u32), then the fields
-//! in the order the writer emits them, each length-prefixed where variable.
-//! Integers and floats are little-endian.
+//! in the order the writer emits them, each length-prefixed where variable, and last the
+//! CRC-32 (IEEE) of everything before it, so a damaged or truncated file is refused before
+//! any field is read. Integers and floats are little-endian. Files are written to a
+//! temporary file, flushed to disk and renamed into place ([`write_file`]), so a run killed
+//! while writing leaves the previous checkpoint intact.
 
 use crate::{Error, Result};
 use std::path::Path;
@@ -12,7 +15,7 @@ use std::path::Path;
 /// Written at the start of every checkpoint file.
 pub const MAGIC: &[u8] = b"PROPPANT-CHECKPOINT";
 /// Bumped whenever the layout changes; older files are refused by name.
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// Appends values to a byte buffer.
 #[derive(Debug, Default)]
@@ -215,6 +218,17 @@ pub fn begin() -> Encoder {
     e
 }
 
+/// The checkpoint bytes of a finished encoder: its bytes and their CRC-32.
+pub fn finish(e: Encoder) -> Vec<u8> {
+    let mut bytes = e.bytes;
+    let checksum = crc32fast::hash(&bytes);
+    bytes.extend_from_slice(&checksum.to_le_bytes());
+    bytes
+}
+
+/// Bytes of the trailing checksum.
+const CHECKSUM_BYTES: usize = 4;
+
 /// Check magic and version; returns a decoder positioned after them.
 pub fn open<'a>(bytes: &'a [u8], source: &str) -> Result<Decoder<'a>> {
     let mut d = Decoder::new(bytes, source);
@@ -230,6 +244,20 @@ pub fn open<'a>(bytes: &'a [u8], source: &str) -> Result<Decoder<'a>> {
             ),
         });
     }
+    let header = d.at;
+    if bytes.len() < header + CHECKSUM_BYTES {
+        return Err(d.error("truncated file (no checksum)"));
+    }
+    let (body, tail) = bytes.split_at(bytes.len() - CHECKSUM_BYTES);
+    let stored = u32::from_le_bytes([tail[0], tail[1], tail[2], tail[3]]);
+    if crc32fast::hash(body) != stored {
+        return Err(Error::Io {
+            path: source.to_string(),
+            detail: "checkpoint: checksum mismatch: the file is damaged or truncated".into(),
+        });
+    }
+    let mut d = Decoder::new(body, source);
+    d.at = header;
     Ok(d)
 }
 
@@ -243,7 +271,13 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
     let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, bytes).map_err(io)?;
+    {
+        use std::io::Write as _;
+        let mut file = std::fs::File::create(&tmp).map_err(io)?;
+        file.write_all(bytes).map_err(io)?;
+        // on disk before the rename makes it the checkpoint
+        file.sync_all().map_err(io)?;
+    }
     std::fs::rename(&tmp, path).map_err(io)
 }
 
@@ -268,7 +302,7 @@ mod tests {
         e.put(&(7u64, "héllo".to_string()));
         e.put(&vec![true, false]);
         e.put(&f64::NAN);
-        let bytes = e.bytes;
+        let bytes = finish(e);
         let mut d = open(&bytes, "t.bin").unwrap();
         let back: Vec<f64> = d.get().unwrap();
         assert!(back
@@ -289,7 +323,7 @@ mod tests {
     fn damaged_files_are_refused_not_panicked_on() {
         let mut e = begin();
         e.put(&vec![1.0f64; 10]);
-        let bytes = e.bytes;
+        let bytes = finish(e);
         for cut in [0, 5, MAGIC.len() + 2, bytes.len() - 1] {
             let r = open(&bytes[..cut], "t.bin").and_then(|mut d| d.get::<Vec<f64>>());
             assert!(r.is_err(), "cut at {cut}");
@@ -300,9 +334,19 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("magic"));
+        // one flipped bit anywhere after the header is caught by the checksum
+        for at in [MAGIC.len() + 4, bytes.len() / 2, bytes.len() - 1] {
+            let mut flipped = bytes.clone();
+            flipped[at] ^= 1;
+            let message = open(&flipped, "t.bin").unwrap_err().to_string();
+            assert!(message.contains("checksum"), "byte {at}: {message}");
+        }
         // a huge length prefix must not allocate
         let mut e = begin();
         e.put(&u64::MAX);
-        assert!(open(&e.bytes, "t.bin").unwrap().get::<Vec<f64>>().is_err());
+        assert!(open(&finish(e), "t.bin")
+            .unwrap()
+            .get::<Vec<f64>>()
+            .is_err());
     }
 }

@@ -742,7 +742,7 @@ impl Simulation {
             e.put(&r.last_velocity);
             e.put(&r.last_angular_velocity);
         }
-        Ok(e.bytes)
+        Ok(crate::io::checkpoint::finish(e))
     }
 
     /// Rebuild from checkpoint bytes (`source` names the file in errors). The scene
