@@ -4,7 +4,7 @@
 //!
 //! - [`hertz_mindlin`]: the Hertz-Mindlin model with tangential history and a Coulomb cap,
 //!   damping set from the coefficient of restitution; the default, matched to LIGGGHTS
-//!   3.8's results to 0.025 % (tests/dem_physics.rs, reference-data/dem_single_impact_liggghts.csv).
+//!   3.8's results to 0.025 % (validation/tests/dem_physics.rs, reference-data/dem_single_impact_liggghts.csv).
 //! - [`linear_spring_dashpot`]: constant stiffnesses (Cundall & Strack 1979), damping set
 //!   from the restitution of the damped harmonic oscillator.
 //!

@@ -115,7 +115,7 @@ pub fn run_array(c: f64, nominal_cells: f64, max_steps: usize) -> Result<ArrayRu
 /// As [`run_array`] with the sphere centre shifted from the box centre by `shift_cells`
 /// (in cells) and the step scaled by `dt_factor` (1: the benchmark's 0.95 of the stable
 /// step) and the given forcing, for the sub-cell position, time-step and forcing studies
-/// (`tests/resolved_ib_study.rs`).
+/// (`validation/tests/resolved_ib_study.rs`).
 pub fn run_array_at(
     c: f64,
     nominal_cells: f64,
