@@ -185,3 +185,22 @@ pub(crate) fn add_moment(moment: &mut [f64; 3], r: [f64; 3], axis: usize, dm: f6
         }
     }
 }
+
+/// The tests' set-up shared by the forcings: a 0.5 mm sphere off the nodes of a 20^3 grid of
+/// 0.1 mm cells and its coverage: (grid, layouts, coverage, centre, radius).
+#[cfg(test)]
+fn test_sphere_coverage() -> (
+    crate::fluid::Grid,
+    MacLayouts,
+    ParticleCoverage,
+    [f64; 3],
+    f64,
+) {
+    let grid = crate::fluid::Grid::new(20, 20, 20, 1e-4, [0.0; 3]).unwrap();
+    let layouts = MacLayouts::new(&grid, [false; 3]);
+    let centre = [1.0e-3 + 1.3e-5, 0.98e-3, 1.01e-3];
+    let radius = 5.0e-4;
+    let mut cov = ParticleCoverage::default();
+    cov.compute(&layouts, centre, radius);
+    (grid, layouts, cov, centre, radius)
+}

@@ -57,19 +57,9 @@ pub fn impose_rigid_velocity(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::coupling::resolved::coverage::MacLayouts;
-    use crate::fluid::Grid;
     use std::f64::consts::PI;
 
-    fn setup() -> (Grid, MacLayouts, ParticleCoverage, [f64; 3], f64) {
-        let grid = Grid::new(20, 20, 20, 1e-4, [0.0; 3]).unwrap();
-        let layouts = MacLayouts::new(&grid, [false; 3]);
-        let centre = [1.0e-3 + 1.3e-5, 0.98e-3, 1.01e-3];
-        let radius = 5.0e-4;
-        let mut cov = ParticleCoverage::default();
-        cov.compute(&layouts, centre, radius);
-        (grid, layouts, cov, centre, radius)
-    }
+    use super::super::test_sphere_coverage as setup;
 
     #[test]
     fn translation_into_still_fluid_gives_rho_v_u() {
