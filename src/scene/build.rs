@@ -636,6 +636,52 @@ impl Simulation {
         Ok(())
     }
 
+    /// The validated scene this was built from.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The scene file's directory (STL paths are relative to it).
+    pub fn scene_dir(&self) -> &Path {
+        &self.scene_dir
+    }
+
+    /// What the builder allocated.
+    pub fn report(&self) -> &BuildReport {
+        &self.report
+    }
+
+    /// The DEM system, when the scene has particles.
+    pub fn dem(&self) -> Option<&DemSystem> {
+        self.dem.as_ref()
+    }
+
+    /// The DEM system, mutable (to change a particle's state between steps).
+    pub fn dem_mut(&mut self) -> Option<&mut DemSystem> {
+        self.dem.as_mut()
+    }
+
+    /// The fluid solver, when the scene has a `[fluid]` section.
+    pub fn fluid(&self) -> Option<&FluidSolver> {
+        self.fluid.as_ref()
+    }
+
+    /// The fluid solver, mutable.
+    pub fn fluid_mut(&mut self) -> Option<&mut FluidSolver> {
+        self.fluid.as_mut()
+    }
+
+    /// The unresolved coupling, when `coupling.type = "unresolved"`.
+    pub fn unresolved(&self) -> Option<&UnresolvedCoupling> {
+        self.coupling.as_ref()
+    }
+
+    /// The immersed-boundary coupling (its per-particle force diagnostics), when
+    /// `coupling.type = "resolved"`.
+    pub fn ib(&self) -> Option<&crate::coupling::resolved::IbCoupling> {
+        self.resolved.as_ref().map(|r| &r.ib)
+    }
+
     /// Simulated time [s] (the DEM's when there are particles).
     pub fn time(&self) -> f64 {
         match (&self.dem, &self.fluid) {
