@@ -2,9 +2,11 @@
 //! fractures, after Yamashiro (2021).
 //!
 //! A scene file ([`scene::Scene`], TOML) names the physics a run needs; [`scene::build()`]
-//! turns it into solver state (a [`dem::DemSystem`], a [`fluid::FluidSolver`], and the
-//! unresolved or resolved coupling between them), and [`scene::run_scene`] steps it and
-//! writes what the run produces (`series.csv`, VTK, checkpoints). Data flows one way: scene
+//! turns it into one [`simulation::Simulation`] holding exactly that solver state (a
+//! [`dem::DemSystem`], a [`fluid::FluidSolver`], and the unresolved or resolved coupling
+//! between them), whose `step()` is the one driver of every kind of scene; and
+//! [`scene::run_scene`] steps it and writes what the run produces (`series.csv`,
+//! `stages.csv`, VTK, checkpoints). Data flows one way: scene
 //! -> state -> step -> outputs. The solvers keep their state apart from their stages
 //! (`dem::step`, `fluid::step`); model families (contact laws, wall geometries, suspension
 //! drag laws, void-fraction schemes, IB forcings) are one file each behind a trait
@@ -18,6 +20,7 @@ pub mod error;
 pub mod fluid;
 pub mod io;
 pub mod scene;
+pub mod simulation;
 pub mod surface;
 
 pub use error::{Error, Result};

@@ -122,6 +122,15 @@ fn run(scene: &Path, out: Option<PathBuf>, restart: Option<PathBuf>) -> ExitCode
                 out.display(),
                 summary.checkpoint.display()
             );
+            let total: f64 = summary.stages.iter().map(|s| s.seconds).sum();
+            if total > 0.0 {
+                let parts: Vec<String> = summary
+                    .stages
+                    .iter()
+                    .map(|s| format!("{} {:.0} %", s.name, 100.0 * s.seconds / total))
+                    .collect();
+                println!("time per stage (stages.csv): {}", parts.join(", "));
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

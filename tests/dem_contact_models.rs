@@ -58,7 +58,7 @@ fn linear_spring_dashpot_scene_runs_and_realises_its_restitution() {
     while sim.time() < scene.time.end {
         sim.step().unwrap();
     }
-    let dem = sim.dem.as_ref().unwrap();
+    let dem = sim.dem().unwrap();
     let p = dem.particles();
     // t_c = pi sqrt(m*/k) / sqrt(1 - beta^2), beta = ln e / sqrt(ln^2 e + pi^2); the guard's
     // shortest contact is that of two equal grains, m* = m/2 (a wall contact has m* = m)

@@ -26,7 +26,7 @@ fn error_of(from: &str, to: &str) -> String {
 fn the_base_scene_builds() {
     let s = Scene::from_toml_str(BASE, "base.toml").unwrap();
     let sim = build(&s, Path::new("base.toml")).unwrap();
-    assert_eq!(sim.dem.unwrap().walls().len(), 3);
+    assert_eq!(sim.dem().unwrap().walls().len(), 3);
 }
 
 #[test]
@@ -126,7 +126,7 @@ fn each_bad_input_names_file_field_value_and_range() {
 #[test]
 fn coupling_velocity_sampling_is_optional_and_checked() {
     use proppant::coupling::unresolved::VelocitySampling;
-    use proppant::scene::coupled::unresolved_settings;
+    use proppant::simulation::unresolved_settings;
     let coupling = "[fluid]\ndensity = 1000.0\nviscosity = 1e-3\ncell_size = 1e-4\n[fluid.boundary]\nx_min = { type = \"periodic\" }\nx_max = { type = \"periodic\" }\ny_min = { type = \"no-slip\" }\ny_max = { type = \"no-slip\" }\nz_min = { type = \"no-slip\" }\nz_max = { type = \"outlet\" }\n[coupling]\ntype = \"unresolved\"\nmodel = \"A\"\ndrag = \"difelice\"\nvoid_fraction = \"divided\"\n";
     let with = |extra: &str| BASE.replacen("[time]", &format!("{coupling}{extra}[time]"), 1);
     let sampling = |text: &str| {
@@ -160,7 +160,7 @@ fn resolved_coupling_forcing_is_optional_and_checked() {
     let scheme = |text: &str| {
         let scene = Scene::from_toml_str(text, "s.toml").unwrap();
         let sim = build(&scene, &path).unwrap();
-        sim.resolved.unwrap().ib.forcing
+        sim.ib().unwrap().forcing
     };
     assert_eq!(scheme(&example), ForcingScheme::QuadraticInterpolated);
     assert_eq!(

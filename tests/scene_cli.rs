@@ -93,9 +93,33 @@ fn run_writes_outputs_and_exits_zero() {
         stderr.contains("steps/s") && stderr.contains("ETA"),
         "{stderr}"
     );
-    for f in ["run.toml", "series.csv", "particles.pvd", "checkpoint.bin"] {
+    for f in [
+        "run.toml",
+        "series.csv",
+        "stages.csv",
+        "particles.pvd",
+        "checkpoint.bin",
+    ] {
         assert!(dir.join(f).exists(), "{f}");
     }
+    // where the wall time went: the DEM's stages, the driver's overhead and the output,
+    // summing to the run's wall time
+    let stages = std::fs::read_to_string(dir.join("stages.csv")).unwrap();
+    assert!(stages.starts_with("stage,wall_s,share\n"), "{stages}");
+    for stage in [
+        "DEM pair contacts",
+        "DEM wall contacts",
+        "output, checkpoints and progress",
+    ] {
+        assert!(stages.contains(stage), "no {stage:?} in {stages}");
+    }
+    let share: f64 = stages
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
+        .sum();
+    assert!((share - 1.0).abs() < 1e-3, "shares sum to {share}");
+    assert!(stdout.contains("time per stage"), "{stdout}");
     let (code, _, stderr) = proppant(&[
         "run",
         "examples/rebound_drop.toml",

@@ -12,13 +12,13 @@ const STACK: &str = include_str!("fixtures/grain_on_fixed_grain.toml");
 fn a_fixed_grain_stays_put_and_the_dropped_grain_rebounds_off_it() {
     let scene = Scene::from_toml_str(STACK, "stack.toml").unwrap();
     let mut sim = build(&scene, Path::new("stack.toml")).unwrap();
-    let start = sim.dem.as_ref().unwrap().particles().position[0];
+    let start = sim.dem().unwrap().particles().position[0];
     let mut lowest_gap = f64::INFINITY;
     let mut rebounded = false;
     let mut previous_vz = 0.0;
     while sim.time() < 0.03 {
         sim.step().unwrap();
-        let p = sim.dem.as_ref().unwrap().particles();
+        let p = sim.dem().unwrap().particles();
         let gap = p.position[1][2] - p.position[0][2] - 5e-4;
         lowest_gap = lowest_gap.min(gap);
         let vz = p.velocity[1][2];

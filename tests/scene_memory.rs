@@ -37,7 +37,7 @@ fn peak_bytes_of(scene: &Scene) -> (usize, proppant::scene::BuildReport) {
     PEAK.store(base, Ordering::Relaxed);
     let mut sim = build(scene, Path::new("memory.toml")).unwrap();
     sim.run_steps(300).unwrap();
-    let report = sim.report;
+    let report = *sim.report();
     drop(sim);
     (PEAK.load(Ordering::Relaxed) - base, report)
 }

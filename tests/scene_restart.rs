@@ -18,12 +18,12 @@ fn n_plus_restart_plus_n_equals_two_n_bit_for_bit() {
     let file = Path::new("restart.toml");
     // N: 200 steps after the first particle-particle contact
     let mut first = build(&s, file).unwrap();
-    while first.dem.as_ref().unwrap().pair_contact_count() == 0 && first.steps() < 20_000 {
+    while first.dem().unwrap().pair_contact_count() == 0 && first.steps() < 20_000 {
         first.step().unwrap();
     }
     first.run_steps(200).unwrap();
     let n = first.steps();
-    let dem = first.dem.as_ref().unwrap();
+    let dem = first.dem().unwrap();
     assert!(
         dem.pair_contact_count() > 0,
         "the test must checkpoint during particle contacts"
@@ -41,8 +41,8 @@ fn n_plus_restart_plus_n_equals_two_n_bit_for_bit() {
     assert_eq!(a.len(), b.len());
     assert!(a == b, "the restarted state differs from the straight run");
     let (pa, pb) = (
-        &straight.dem.as_ref().unwrap().particles(),
-        &resumed.dem.as_ref().unwrap().particles(),
+        &straight.dem().unwrap().particles(),
+        &resumed.dem().unwrap().particles(),
     );
     for i in 0..pa.len() {
         for d in 0..3 {
@@ -54,7 +54,7 @@ fn n_plus_restart_plus_n_equals_two_n_bit_for_bit() {
         }
     }
     // the particles moved across the periodic x faces and touched the moving wall's side
-    assert!(straight.dem.as_ref().unwrap().neighbor_list().builds > 1);
+    assert!(straight.dem().unwrap().neighbor_list().builds > 1);
 }
 
 #[test]
@@ -163,11 +163,11 @@ fn straight_and_resumed(name: &str, n: u64) -> (Simulation, Simulation, Vec<u8>)
 fn fluid_only_restart_is_bit_identical() {
     let (straight, resumed, _) = straight_and_resumed("rough_fracture_channel.toml", 4);
     assert!(
-        straight.dem.is_none(),
+        straight.dem().is_none(),
         "no particles: no DEM system, no neighbour lists"
     );
-    assert_eq!(straight.report.fluid_cells, 16000);
-    let f = straight.fluid.as_ref().unwrap();
+    assert_eq!(straight.report().fluid_cells, 16000);
+    let f = straight.fluid().unwrap();
     assert!(f.kinetic_energy() > 0.0, "the forcing set the fluid moving");
     assert!(straight.checkpoint().unwrap() == resumed.checkpoint().unwrap());
 }
@@ -177,7 +177,7 @@ fn coupled_unresolved_restart_is_bit_identical() {
     let n = 30; // coupled steps of 100 DEM steps each
     let (straight, resumed, _) = straight_and_resumed("settling_unresolved.toml", n);
     assert_eq!(straight.steps(), 100 * 2 * n);
-    let v = straight.dem.as_ref().unwrap().particles().velocity[0][2];
+    let v = straight.dem().unwrap().particles().velocity[0][2];
     assert!(v < 0.0, "the particle settles");
     assert!(straight.checkpoint().unwrap() == resumed.checkpoint().unwrap());
 }
@@ -187,12 +187,12 @@ fn coupled_resolved_restart_is_bit_identical() {
     let n = 4; // coupled steps of 10 DEM steps each
     let (straight, resumed, bytes) = straight_and_resumed("slot_conveyance_resolved.toml", n);
     assert_eq!(straight.steps(), 10 * 2 * n);
-    let v = straight.dem.as_ref().unwrap().particles().velocity[0][0];
+    let v = straight.dem().unwrap().particles().velocity[0][0];
     assert!(v > 0.0, "the flow accelerates the particle: vx = {v}");
     assert!(straight.checkpoint().unwrap() == resumed.checkpoint().unwrap());
     // the recorded previous motions matter: forgetting them changes the continuation
     let mut forgetful = Simulation::restore(&bytes, "memory").unwrap();
-    forgetful.resolved.as_mut().unwrap().ib.reset_history();
+    forgetful.ib_mut().unwrap().reset_history();
     forgetful.run_steps(n).unwrap();
     assert!(
         straight.checkpoint().unwrap() != forgetful.checkpoint().unwrap(),

@@ -44,13 +44,13 @@ fn a_particle_dropped_on_a_rough_fracture_face_rests_on_it() {
     let scene = Scene::from_toml_str(ROUGH, "rough.toml").unwrap();
     let mut sim = build(&scene, Path::new("rough.toml")).unwrap();
     {
-        let dem = sim.dem.as_ref().unwrap();
+        let dem = sim.dem().unwrap();
         assert_eq!(dem.walls().len(), 2, "two fracture faces");
     }
     while sim.time() < scene.time.end {
         sim.step().unwrap();
     }
-    let dem = sim.dem.as_ref().unwrap();
+    let dem = sim.dem().unwrap();
     let p = dem.particles();
     let (x, r, m) = (p.position[0], p.radius[0], p.mass[0]);
     let weight = m * 9.81;
@@ -98,9 +98,9 @@ fn a_particle_crossing_the_periodic_seam_of_a_rough_face_stays_in_the_fracture()
     let mut sim = build(&scene, Path::new("seam.toml")).unwrap();
     let mut crossed = false;
     while sim.time() < scene.time.end {
-        let before = sim.dem.as_ref().unwrap().particles().position[0][2];
+        let before = sim.dem().unwrap().particles().position[0][2];
         sim.step().unwrap();
-        let p = &sim.dem.as_ref().unwrap().particles();
+        let p = &sim.dem().unwrap().particles();
         let (x, r) = (p.position[0], p.radius[0]);
         crossed |= (x[2] - before).abs() > 1e-3 || x[2] >= 2e-3;
         let z = x[2].rem_euclid(2e-3);
@@ -147,9 +147,9 @@ fn stl_wall(file: &str, extra: &str) -> String {
 /// (z, vz) of the grain every 50 steps to the end.
 fn trajectory(sim: &mut Simulation) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
-    while sim.time() < sim.scene.time.end {
+    while sim.time() < sim.scene().time.end {
         sim.run_steps(50).unwrap();
-        let p = &sim.dem.as_ref().unwrap().particles();
+        let p = &sim.dem().unwrap().particles();
         out.push((p.position[0][2], p.velocity[0][2]));
     }
     out
@@ -183,7 +183,7 @@ fn a_flat_stl_square_rebounds_like_the_plane() {
         std::fs::write(&path, &text).unwrap();
         let scene = Scene::load(&path).unwrap();
         let mut sim = build(&scene, &path).unwrap();
-        let dem = sim.dem.as_ref().unwrap();
+        let dem = sim.dem().unwrap();
         assert!(matches!(
             dem.walls()[0].shape,
             proppant::dem::WallShape::Mesh(ref m) if m.triangle_count() == 2

@@ -3,18 +3,17 @@
 //! neighbour lists). Combinations the solvers cannot run (an STL wall with a fluid,
 //! particles and a fluid without a coupling) are refused by name.
 
-use super::coupled::ResolvedCoupling;
 use super::derived::characteristic_impact_speed;
 use super::placement::{place_group, Placed};
 use super::schema::{
     Coupling, FluidBoundary, InletProfile, ParticleBoundary, Scene, TimeStep, Wall,
 };
-use crate::coupling::unresolved::UnresolvedCoupling;
 use crate::dem::{
     self, Boundary, DemParameters, DemSystem, Interaction, MaterialTable, ParticleInit, PlaneWall,
     RollingResistance, WallMesh, WallShape,
 };
 use crate::fluid::{self, FaceBc, FluidSolver, Grid, MeanVelocityForcing};
+use crate::simulation::Simulation;
 use crate::surface;
 use crate::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -32,24 +31,6 @@ pub struct BuildReport {
     pub fluid_bytes: usize,
     /// A DEM system (and with it neighbour lists) exists.
     pub has_dem: bool,
-}
-
-/// The solver objects of one scene.
-#[derive(Debug)]
-pub struct Simulation {
-    /// The validated scene this was built from.
-    pub scene: Scene,
-    /// The DEM system, when the scene has particles.
-    pub dem: Option<DemSystem>,
-    /// The fluid solver, when the scene has a `[fluid]` section.
-    pub fluid: Option<FluidSolver>,
-    /// The unresolved coupling, when `coupling.type = "unresolved"`.
-    pub coupling: Option<UnresolvedCoupling>,
-    /// The immersed-boundary coupling, when `coupling.type = "resolved"`.
-    pub resolved: Option<ResolvedCoupling>,
-    pub report: BuildReport,
-    /// The scene file's directory: STL paths are relative to it.
-    pub scene_dir: PathBuf,
 }
 
 /// Refuse anything this build cannot simulate, with the field that names it.
@@ -188,7 +169,7 @@ pub fn dem_parameters(scene: &Scene) -> DemParameters {
 
 /// The DEM system of a scene with particles and its walls, without any particle yet
 /// (`scene_dir` anchors STL paths).
-fn empty_dem(scene: &Scene, file: &str, scene_dir: &Path) -> Result<DemSystem> {
+pub(crate) fn empty_dem(scene: &Scene, file: &str, scene_dir: &Path) -> Result<DemSystem> {
     let d = &scene.domain;
     let hi = [0, 1, 2].map(|a| d.origin[a] + d.size[a]);
     let domain = dem::Domain::new(d.origin, hi, d.particle_boundary.map(dem_boundary))?;
@@ -525,7 +506,6 @@ pub fn build_fluid(scene: &Scene, file: &str) -> Result<Option<FluidSolver>> {
     };
     let mut solver = FluidSolver::new(grid, boundaries, fl.density, fl.viscosity)
         .map_err(|e| in_field(file, "fluid", e))?;
-    solver.gravity = scene.gravity;
     solver.numerics.cfl = scene.time.cfl;
     if let Some(u) = fl.mean_velocity {
         let axes: Vec<usize> = (0..3).filter(|&a| u[a] != 0.0).collect();
@@ -560,8 +540,8 @@ fn fluid_bytes(f: &FluidSolver) -> usize {
     f.main_array_bytes()
 }
 
-/// Build the solver objects of a validated scene read from `file` (which names the
-/// scene in errors and anchors relative paths).
+/// Build the simulation of a validated scene read from `file` (which names the scene in
+/// errors and anchors relative paths): the solvers the scene names, coupled as it asks.
 pub fn build(scene: &Scene, file: &Path) -> Result<Simulation> {
     let name = file.display().to_string();
     let scene_dir = file.parent().unwrap_or(Path::new("")).to_path_buf();
@@ -569,26 +549,26 @@ pub fn build(scene: &Scene, file: &Path) -> Result<Simulation> {
     let mut report = BuildReport::default();
     let dem = build_dem(scene, &name, &scene_dir)?;
     if let Some(sys) = &dem {
-        report.particle_count = sys.particles().len();
-        report.particle_bytes = particle_bytes(sys);
-        report.has_dem = true;
+        report_dem(&mut report, sys);
     }
     let fluid = build_fluid(scene, &name)?;
     if let Some(f) = &fluid {
-        report.fluid_cells = f.grid.cells();
-        report.fluid_bytes = fluid_bytes(f);
+        report_fluid(&mut report, f);
     }
-    let mut sim = Simulation {
-        scene: scene.clone(),
-        dem,
-        fluid,
-        coupling: None,
-        resolved: None,
-        report,
-        scene_dir,
-    };
-    sim.couple(false)?;
-    Ok(sim)
+    Simulation::assemble(scene.clone(), scene_dir, report, dem, fluid, false)
+}
+
+/// Record a DEM system's particles and memory in `report`.
+pub(crate) fn report_dem(report: &mut BuildReport, sys: &DemSystem) {
+    report.particle_count = sys.particles().len();
+    report.particle_bytes = particle_bytes(sys);
+    report.has_dem = true;
+}
+
+/// Record a fluid's cells and memory in `report`.
+pub(crate) fn report_fluid(report: &mut BuildReport, f: &FluidSolver) {
+    report.fluid_cells = f.grid.cells();
+    report.fluid_bytes = fluid_bytes(f);
 }
 
 /// Bytes held by the particle arrays (capacity, not length).
@@ -607,313 +587,12 @@ fn particle_bytes(sys: &DemSystem) -> usize {
         + p.fixed.capacity()
 }
 
-impl Simulation {
-    /// Set up the coupling the scene names (`restored`: the state came from a checkpoint).
-    fn couple(&mut self, restored: bool) -> Result<()> {
-        if let Some(settings) = super::coupled::unresolved_settings(&self.scene) {
-            if self.dem.is_none() || self.fluid.is_none() {
-                return Err(Error::Fault(
-                    "an unresolved coupling needs both particles and a fluid".into(),
-                ));
-            }
-            if let (Some(dem), Some(fluid)) = (self.dem.take(), self.fluid.take()) {
-                let coupled = super::coupled::couple(fluid, dem, settings, restored)?;
-                self.dem = Some(coupled.dem);
-                self.fluid = Some(coupled.fluid);
-                self.coupling = Some(coupled.coupling);
-            }
-        }
-        if let (Coupling::Resolved { .. }, Some(dem), Some(fluid)) =
-            (&self.scene.coupling, self.dem.as_mut(), self.fluid.as_mut())
-        {
-            self.resolved = Some(super::coupled::couple_resolved(
-                fluid,
-                dem,
-                &self.scene,
-                restored,
-            )?);
-        }
-        Ok(())
-    }
-
-    /// The validated scene this was built from.
-    pub fn scene(&self) -> &Scene {
-        &self.scene
-    }
-
-    /// The scene file's directory (STL paths are relative to it).
-    pub fn scene_dir(&self) -> &Path {
-        &self.scene_dir
-    }
-
-    /// What the builder allocated.
-    pub fn report(&self) -> &BuildReport {
-        &self.report
-    }
-
-    /// The DEM system, when the scene has particles.
-    pub fn dem(&self) -> Option<&DemSystem> {
-        self.dem.as_ref()
-    }
-
-    /// The DEM system, mutable (to change a particle's state between steps).
-    pub fn dem_mut(&mut self) -> Option<&mut DemSystem> {
-        self.dem.as_mut()
-    }
-
-    /// The fluid solver, when the scene has a `[fluid]` section.
-    pub fn fluid(&self) -> Option<&FluidSolver> {
-        self.fluid.as_ref()
-    }
-
-    /// The fluid solver, mutable.
-    pub fn fluid_mut(&mut self) -> Option<&mut FluidSolver> {
-        self.fluid.as_mut()
-    }
-
-    /// The unresolved coupling, when `coupling.type = "unresolved"`.
-    pub fn unresolved(&self) -> Option<&UnresolvedCoupling> {
-        self.coupling.as_ref()
-    }
-
-    /// The immersed-boundary coupling (its per-particle force diagnostics), when
-    /// `coupling.type = "resolved"`.
-    pub fn ib(&self) -> Option<&crate::coupling::resolved::IbCoupling> {
-        self.resolved.as_ref().map(|r| &r.ib)
-    }
-
-    /// Simulated time [s] (the DEM's when there are particles).
-    pub fn time(&self) -> f64 {
-        match (&self.dem, &self.fluid) {
-            (Some(d), _) => d.time(),
-            (None, Some(f)) => f.time,
-            (None, None) => 0.0,
-        }
-    }
-
-    /// Steps taken: DEM steps with particles, CFD steps for a fluid-only scene.
-    pub fn steps(&self) -> u64 {
-        match (&self.dem, &self.fluid) {
-            (Some(d), _) => d.step_count(),
-            (None, Some(f)) => f.steps,
-            (None, None) => 0,
-        }
-    }
-
-    /// The step the next [`Self::step`] takes [s] (0 before the first DEM step in
-    /// auto mode).
-    pub fn dt(&self) -> f64 {
-        match (&self.dem, &self.fluid, &self.coupling) {
-            (Some(d), _, Some(c)) => c.settings.dem_steps_per_cfd_step as f64 * d.dt(),
-            (Some(d), Some(_), None) => match self.scene.coupling {
-                Coupling::Resolved { interval, .. } => interval as f64 * d.dt(),
-                _ => d.dt(),
-            },
-            (Some(d), _, None) => d.dt(),
-            (None, Some(f), _) => self.cfd_dt(f),
-            (None, None, _) => 0.0,
-        }
-    }
-
-    fn cfd_dt(&self, f: &FluidSolver) -> f64 {
-        match self.scene.time.cfd_dt {
-            TimeStep::Fixed(dt) => dt,
-            TimeStep::Auto(_) => f.stable_dt(self.scene.time.cfl),
-        }
-    }
-
-    /// Advance by one step (a DEM step, or a CFD step for a fluid-only scene).
-    pub fn step(&mut self) -> Result<()> {
-        match (&mut self.dem, &self.fluid) {
-            (Some(d), None) => d.step(),
-            (None, Some(f)) => {
-                let dt = self.cfd_dt(f);
-                if !(dt.is_finite() && dt > 0.0) {
-                    return Err(Error::invalid(
-                        "time.cfd_dt = \"auto\"",
-                        dt,
-                        "a finite CFL step: the fluid is at rest with no forcing or inflow; give time.cfd_dt in seconds",
-                    ));
-                }
-                let f = self.fluid.as_mut().expect("matched above");
-                f.step(dt).map(|_| ())
-            }
-            (Some(_), Some(_)) => match (
-                &mut self.coupling,
-                &mut self.resolved,
-                &mut self.dem,
-                &mut self.fluid,
-            ) {
-                (Some(c), _, Some(d), Some(f)) => super::coupled::step(c, f, d),
-                (None, Some(resolved), Some(d), Some(f)) => {
-                    let interval = match self.scene.coupling {
-                        Coupling::Resolved { interval, .. } => interval,
-                        _ => 1,
-                    };
-                    super::coupled::step_resolved(resolved, f, d, interval)
-                }
-                _ => Err(Error::Fault(
-                    "a scene with particles and a fluid has no coupling: set coupling.type".into(),
-                )),
-            },
-            (None, None) => Err(Error::Fault(
-                "nothing to step: the scene has no physics".into(),
-            )),
-        }
-    }
-
-    /// Advance by `n` steps.
-    pub fn run_steps(&mut self, n: u64) -> Result<()> {
-        for _ in 0..n {
-            self.step()?;
-        }
-        Ok(())
-    }
-
-    /// The complete dynamic state as checkpoint bytes (scene included).
-    pub fn checkpoint(&self) -> Result<Vec<u8>> {
-        let mut e = crate::io::checkpoint::begin();
-        e.put(&self.scene.to_toml()?);
-        e.put(&self.scene_dir.to_string_lossy().into_owned());
-        e.put(&self.dem.is_some());
-        if let Some(d) = &self.dem {
-            d.encode_state(&mut e)?;
-        }
-        e.put(&self.fluid.is_some());
-        if let Some(f) = &self.fluid {
-            f.encode_state(&mut e);
-        }
-        e.put(&self.resolved.is_some());
-        if let Some(r) = &self.resolved {
-            e.put(&r.last_velocity);
-            e.put(&r.last_angular_velocity);
-        }
-        Ok(crate::io::checkpoint::finish(e))
-    }
-
-    /// Rebuild from checkpoint bytes (`source` names the file in errors). The scene
-    /// stored in the checkpoint is used, STL paths relative to the scene directory
-    /// stored with it; [`Self::restore_with`] accepts a new end time and outputs.
-    pub fn restore(bytes: &[u8], source: &str) -> Result<Simulation> {
-        Self::restore_with(bytes, source, None)
-    }
-
-    /// As [`Self::restore`]; with `scene` (a scene and the file it was read from),
-    /// that scene is used instead, and it must equal the stored one except for
-    /// `[time] end` and `[output]`; its file's directory anchors STL paths.
-    pub fn restore_with(
-        bytes: &[u8],
-        source: &str,
-        scene: Option<(&Scene, &Path)>,
-    ) -> Result<Simulation> {
-        let mut d = crate::io::checkpoint::open(bytes, source)?;
-        let text: String = d.get()?;
-        let stored = Scene::from_toml_str(&text, &format!("{source} (stored scene)"))?;
-        let stored_dir: String = d.get()?;
-        let (scene, scene_dir) = match scene {
-            None => (stored, PathBuf::from(stored_dir)),
-            Some((s, file)) => {
-                let mut comparable = s.clone();
-                comparable.time.end = stored.time.end;
-                comparable.output = stored.output.clone();
-                if comparable != stored {
-                    return Err(Error::invalid(
-                        format!("{source}: the scene"),
-                        "a scene that differs from the checkpoint's",
-                        "the checkpointed scene, changed at most in [time] end and [output] (see run.toml of the first run)",
-                    ));
-                }
-                (
-                    s.clone(),
-                    file.parent().unwrap_or(Path::new("")).to_path_buf(),
-                )
-            }
-        };
-        let has_dem: bool = d.get()?;
-        let mut sim = Simulation {
-            report: BuildReport::default(),
-            dem: None,
-            fluid: None,
-            coupling: None,
-            resolved: None,
-            scene,
-            scene_dir,
-        };
-        check_available(&sim.scene, source)?;
-        if has_dem == sim.scene.particles.is_empty() {
-            return Err(d.error("DEM state does not match the scene's particles"));
-        }
-        if has_dem {
-            let mut sys = empty_dem(&sim.scene, source, &sim.scene_dir)?;
-            sys.decode_state(&mut d)?;
-            sim.report.particle_count = sys.particles().len();
-            sim.report.particle_bytes = particle_bytes(&sys);
-            sim.report.has_dem = true;
-            sim.dem = Some(sys);
-        }
-        let has_fluid: bool = d.get()?;
-        if has_fluid != sim.scene.fluid.is_some() {
-            return Err(d.error("fluid state does not match the scene's [fluid]"));
-        }
-        if has_fluid {
-            let mut f = build_fluid(&sim.scene, source)?.expect("the scene has [fluid]");
-            f.decode_state(&mut d)?;
-            sim.report.fluid_cells = f.grid.cells();
-            sim.report.fluid_bytes = fluid_bytes(&f);
-            sim.fluid = Some(f);
-        }
-        let has_resolved: bool = d.get()?;
-        let is_resolved = matches!(sim.scene.coupling, Coupling::Resolved { .. });
-        if has_resolved != is_resolved {
-            return Err(d.error("resolved-coupling state does not match the scene's coupling"));
-        }
-        let last_motion = if has_resolved {
-            let v: Vec<[f64; 3]> = d.get()?;
-            let w: Vec<[f64; 3]> = d.get()?;
-            if v.len() != w.len() {
-                return Err(
-                    d.error("resolved coupling: velocity and angular velocity counts differ")
-                );
-            }
-            Some((v, w))
-        } else {
-            None
-        };
-        if !d.is_at_end() {
-            return Err(d.error("trailing bytes after the state"));
-        }
-        sim.couple(true)?;
-        if let (Some(r), Some((v, w))) = (sim.resolved.as_mut(), last_motion) {
-            r.last_velocity = v;
-            r.last_angular_velocity = w;
-            super::coupled::prime_resolved(r);
-        }
-        Ok(sim)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const DROP: &str = r#"
-[domain]
-size = [8e-3, 8e-3, 8e-3]
-[[materials]]
-name = "sand"
-density = 2600.0
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-restitution = 0.5
-friction = 0.6
-[[particles]]
-material = "sand"
-diameter = 5e-4
-placement = "explicit"
-positions = [[4e-3, 4e-3, 4.5e-3]]
-[time]
-end = 0.01
-"#;
+    /// The one-grain drop of the test fixtures (no walls).
+    const DROP: &str = include_str!("../../tests/fixtures/drop_without_walls.toml");
 
     fn build_text(text: &str) -> Result<Simulation> {
         let scene = Scene::from_toml_str(text, "s.toml")?;
@@ -923,9 +602,9 @@ end = 0.01
     #[test]
     fn a_dem_only_scene_has_no_fluid() {
         let sim = build_text(DROP).unwrap();
-        assert!(sim.fluid.is_none() && sim.dem.is_some());
-        assert_eq!(sim.report.fluid_cells, 0);
-        assert_eq!(sim.report.particle_count, 1);
+        assert!(sim.fluid().is_none() && sim.dem().is_some());
+        assert_eq!(sim.report().fluid_cells, 0);
+        assert_eq!(sim.report().particle_count, 1);
     }
 
     #[test]
@@ -950,7 +629,7 @@ end = 0.01
             "{DROP}{fluid}\n[[walls]]\ntype = \"rough-fracture\"\nfractal_dimension = 2.25\nrms_height = 1e-4\naperture = 2e-3\nelement_size = 1e-3\nmaterial = \"sand\"\n[coupling]\ntype = \"unresolved\"\nmodel = \"A\"\ndrag = \"difelice\"\nvoid_fraction = \"divided\"\n"
         );
         let sim = build_text(&rough).unwrap();
-        let dem = sim.dem.as_ref().unwrap();
+        let dem = sim.dem().unwrap();
         assert_eq!(dem.walls().len(), 2, "the two faces of the fracture");
         for w in dem.walls() {
             let WallShape::Mesh(m) = &w.shape else {
@@ -959,7 +638,7 @@ end = 0.01
             // 8 x 8 elements of 2 triangles each, plus risers
             assert!(m.triangle_count() >= 128, "{}", m.triangle_count());
         }
-        assert!(sim.fluid.as_ref().unwrap().solid().iter().any(|&s| s));
+        assert!(sim.fluid().unwrap().solid().iter().any(|&s| s));
         let stl = format!(
             "{DROP}{fluid}\n[[walls]]\ntype = \"stl\"\npath = \"w.stl\"\nmaterial = \"sand\"\n[coupling]\ntype = \"unresolved\"\nmodel = \"A\"\ndrag = \"difelice\"\nvoid_fraction = \"divided\"\n"
         );

@@ -3,14 +3,14 @@
 
 pub mod build;
 pub mod check;
-pub mod coupled;
 pub mod derived;
 pub mod placement;
 pub mod run;
 pub mod schema;
 pub mod validate;
 
-pub use build::{build, BuildReport, Simulation};
+pub use crate::simulation::Simulation;
+pub use build::{build, BuildReport};
 pub use check::{check, CheckReport};
 pub use run::{run_scene, Progress, RunOptions, RunSummary};
 pub use schema::Scene;

@@ -2,11 +2,12 @@
 //! VTK files every `output.every` steps, `series.csv` of global quantities,
 //! `run.toml` (the resolved scene) and checkpoints.
 
-use super::build::{build, Simulation};
+use super::build::build;
 use super::Scene;
 use crate::io::checkpoint;
 use crate::io::series::TimeSeries;
 use crate::io::vtk::{self, DataArray};
+use crate::simulation::{Simulation, StageTime};
 use crate::{Error, Result};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -45,6 +46,8 @@ pub struct RunSummary {
     pub wall_seconds: f64,
     pub vtk_files: Vec<PathBuf>,
     pub checkpoint: PathBuf,
+    /// Wall seconds per stage of the step over this run (also in `stages.csv`).
+    pub stages: Vec<StageTime>,
 }
 
 /// Columns of `series.csv` common to every scene.
@@ -73,10 +76,10 @@ const FLUID_COLUMNS: [&str; 5] = [
 
 fn columns(sim: &Simulation) -> Vec<&'static str> {
     let mut c: Vec<&str> = BASE_COLUMNS.to_vec();
-    if sim.dem.is_some() {
+    if sim.dem().is_some() {
         c.extend(DEM_COLUMNS);
     }
-    if sim.fluid.is_some() {
+    if sim.fluid().is_some() {
         c.extend(FLUID_COLUMNS);
     }
     c
@@ -96,7 +99,7 @@ struct Outputs {
 
 impl Outputs {
     fn open(dir: &Path, sim: &Simulation, restart_at: Option<f64>) -> Result<Self> {
-        let scene = &sim.scene;
+        let scene = sim.scene();
         let header = columns(sim);
         let series = if scene.output.csv {
             let path = dir.join("series.csv");
@@ -133,7 +136,7 @@ impl Outputs {
         self.last_step = Some(step);
         if let Some(series) = &mut self.series {
             let mut row = vec![time, step as f64, sim.dt()];
-            if let Some(dem) = &sim.dem {
+            if let Some(dem) = sim.dem() {
                 let p = dem.particles();
                 let n = p.len().max(1) as f64;
                 let mut mean = [0.0; 3];
@@ -152,7 +155,7 @@ impl Outputs {
                     dem.step_count() as f64,
                 ]);
             }
-            if let Some(f) = &sim.fluid {
+            if let Some(f) = sim.fluid() {
                 let axis = f.forcing_axis().unwrap_or(0);
                 row.extend([
                     f.kinetic_energy(),
@@ -168,7 +171,7 @@ impl Outputs {
         if !self.vtk {
             return Ok(());
         }
-        if let Some(dem) = &sim.dem {
+        if let Some(dem) = sim.dem() {
             let p = dem.particles();
             let name = format!("particles_{step:09}.vtp");
             let path = self.dir.join(&name);
@@ -189,7 +192,7 @@ impl Outputs {
             vtk::write_pvd(&self.dir.join("particles.pvd"), &self.particles_pvd)?;
             self.written.push(path);
         }
-        if let Some(f) = &sim.fluid {
+        if let Some(f) = sim.fluid() {
             let g = f.grid;
             let cells = g.cells();
             let velocity: Vec<[f64; 3]> = (0..cells).map(|c| f.cell_velocity(c)).collect();
@@ -275,10 +278,13 @@ pub fn run_scene(
     let started = Instant::now();
     let first = (sim.steps(), sim.time());
     let mut last_report = started;
+    let mut step_seconds = 0.0;
     // step until the end time is reached (to a millionth of a step of round-off)
     while sim.time() < end - 1e-6 * sim.dt() {
         let before = sim.steps();
+        let step_start = Instant::now();
         sim.step()?;
+        step_seconds += step_start.elapsed().as_secs_f64();
         let steps = sim.steps();
         // a coupled step advances `interval` DEM steps: act when a multiple was crossed
         let crossed = |n: u64| n > 0 && steps / n > before / n;
@@ -300,6 +306,17 @@ pub fn run_scene(
     }
     let checkpoint_path = options.out.join("checkpoint.bin");
     checkpoint::write_file(&checkpoint_path, &sim.checkpoint()?)?;
+    let mut stages = sim.stage_times();
+    let in_stages: f64 = stages.iter().map(|s| s.seconds).sum();
+    stages.push(StageTime {
+        name: "step overhead (outside the stages)",
+        seconds: (step_seconds - in_stages).max(0.0),
+    });
+    stages.push(StageTime {
+        name: "output, checkpoints and progress",
+        seconds: (started.elapsed().as_secs_f64() - step_seconds).max(0.0),
+    });
+    write_stages(&options.out.join("stages.csv"), &stages)?;
     progress(&Progress {
         finished: true,
         eta_seconds: Some(0.0),
@@ -311,6 +328,21 @@ pub fn run_scene(
         wall_seconds: started.elapsed().as_secs_f64(),
         vtk_files: outputs.written,
         checkpoint: checkpoint_path,
+        stages,
+    })
+}
+
+/// `stages.csv`: one row per stage of the step, its wall seconds and share of their sum.
+fn write_stages(path: &Path, stages: &[StageTime]) -> Result<()> {
+    let total: f64 = stages.iter().map(|s| s.seconds).sum();
+    let mut text = String::from("stage,wall_s,share\n");
+    for s in stages {
+        let share = if total > 0.0 { s.seconds / total } else { 0.0 };
+        text.push_str(&format!("{},{:.6},{:.4}\n", s.name, s.seconds, share));
+    }
+    std::fs::write(path, text).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        detail: e.to_string(),
     })
 }
 

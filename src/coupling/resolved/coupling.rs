@@ -26,6 +26,7 @@ use crate::correlations::particle_reynolds;
 use crate::fluid::{FluidSolver, StepReport};
 use crate::{Error, Result};
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// The point layouts of a [`FluidSolver`]: compact cell-centred pressure, ghost-padded faces.
 pub fn fluid_layouts(fluid: &FluidSolver) -> MacLayouts {
@@ -105,6 +106,23 @@ pub struct IbCoupling {
     exchange: Vec<MomentumExchange>,
     /// Diagnostics of the last step, one per particle.
     pub diagnostics: Vec<ParticleDiagnostics>,
+    times: IbStageTimes,
+}
+
+/// Wall seconds spent in each stage of [`IbCoupling::step`] (seed section 3.1.4), summed
+/// over the steps.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct IbStageTimes {
+    /// Step 1: the fluid step ignoring the particles.
+    pub fluid: f64,
+    /// The faces and cells each particle covers.
+    pub coverage: f64,
+    /// Step 2: the imposition of the rigid-body velocity.
+    pub imposition: f64,
+    /// Step 3: the projection restoring continuity.
+    pub projection: f64,
+    /// The hydrodynamic force and torque on each particle.
+    pub forces: f64,
 }
 
 impl IbCoupling {
@@ -123,6 +141,7 @@ impl IbCoupling {
             previous: Vec::new(),
             exchange: Vec::new(),
             diagnostics: Vec::new(),
+            times: IbStageTimes::default(),
         }
     }
 
@@ -151,7 +170,10 @@ impl IbCoupling {
         self.diagnostics.resize(n, ParticleDiagnostics::default());
 
         // Step 1: the fluid ignoring the particles.
+        let t0 = Instant::now();
         let report = fluid.step(dt)?;
+        let t1 = Instant::now();
+        self.times.fluid += (t1 - t0).as_secs_f64();
 
         // Step 2: coverage (independent per particle), then the imposition (shared fields).
         let layouts = self.layouts;
@@ -183,6 +205,8 @@ impl IbCoupling {
                     faces.points.retain(|p| free_faces[p.index]);
                 }
             });
+        let t2 = Instant::now();
+        self.times.coverage += (t2 - t1).as_secs_f64();
         let density = fluid.density();
         let h = fluid.grid.h;
         self.exchange
@@ -193,6 +217,7 @@ impl IbCoupling {
         let forcing_axis = fluid.forcing_axis();
         let bulk_before = forcing_axis.map(|a| fluid.bulk_velocity(a));
         for _pass in 0..self.forcing_passes.max(1) {
+            let pass_start = Instant::now();
             {
                 let [u, v, w] = &mut fluid.velocity;
                 for i in 0..n {
@@ -217,9 +242,13 @@ impl IbCoupling {
                     }
                 }
             }
+            let t3 = Instant::now();
+            self.times.imposition += (t3 - pass_start).as_secs_f64();
             // Step 3: restore continuity.
             fluid.project(dt)?;
+            self.times.projection += t3.elapsed().as_secs_f64();
         }
+        let t4 = Instant::now();
         if let (Some(a), Some(before)) = (forcing_axis, bulk_before) {
             let after = fluid.bulk_velocity(a);
             fluid.set_mean_velocity_lead(before - after)?;
@@ -253,7 +282,13 @@ impl IbCoupling {
             };
             self.previous[i] = Some(motion);
         }
+        self.times.forces += t4.elapsed().as_secs_f64();
         Ok(report)
+    }
+
+    /// Wall seconds per stage of the steps so far.
+    pub fn times(&self) -> IbStageTimes {
+        self.times
     }
 
     /// The rigid motion of each particle at the last step, which the next step's force

@@ -47,7 +47,7 @@ pub mod overlap;
 pub mod steady;
 pub mod with_dem;
 
-pub use coupling::{fluid_layouts, IbCoupling, ParticleView};
+pub use coupling::{fluid_layouts, IbCoupling, IbStageTimes, ParticleView};
 pub use coverage::{
     accumulate_solid_fraction, Coverage, CoveredPoint, MacLayouts, ParticleCoverage, PointLayout,
 };

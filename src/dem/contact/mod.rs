@@ -88,17 +88,29 @@ pub enum ContactModel {
     },
 }
 
-impl ContactModel {
-    /// The linear spring-dashpot law of this variant (None for other laws).
-    fn linear(normal_stiffness: f64, tangential_stiffness: f64) -> LinearSpringDashpot {
-        LinearSpringDashpot {
-            normal_stiffness,
-            tangential_stiffness,
+/// `$body` with `$law` bound to the law the model names: the one `match` over the list
+/// (static dispatch, inlined in the pair loop). A new law adds its arm here.
+macro_rules! with_law {
+    ($model:expr, $law:ident => $body:expr) => {
+        match *$model {
+            ContactModel::HertzMindlin => {
+                let $law = HertzMindlin;
+                $body
+            }
+            ContactModel::LinearSpringDashpot {
+                normal_stiffness,
+                tangential_stiffness,
+            } => {
+                let $law = LinearSpringDashpot {
+                    normal_stiffness,
+                    tangential_stiffness,
+                };
+                $body
+            }
         }
-    }
+    };
 }
 
-/// Static dispatch to the chosen law (the one `match` over the list).
 impl ContactLaw for ContactModel {
     #[inline(always)]
     fn stiffness_and_damping(
@@ -108,20 +120,7 @@ impl ContactLaw for ContactModel {
         effective_radius: f64,
         effective_mass: f64,
     ) -> (f64, f64, f64, f64) {
-        match *self {
-            ContactModel::HertzMindlin => {
-                HertzMindlin.stiffness_and_damping(pair, delta, effective_radius, effective_mass)
-            }
-            ContactModel::LinearSpringDashpot {
-                normal_stiffness,
-                tangential_stiffness,
-            } => Self::linear(normal_stiffness, tangential_stiffness).stiffness_and_damping(
-                pair,
-                delta,
-                effective_radius,
-                effective_mass,
-            ),
-        }
+        with_law!(self, law => law.stiffness_and_damping(pair, delta, effective_radius, effective_mass))
     }
 
     #[inline(always)]
@@ -132,34 +131,11 @@ impl ContactLaw for ContactModel {
         effective_radius: f64,
         effective_mass: f64,
     ) -> f64 {
-        match *self {
-            ContactModel::HertzMindlin => {
-                HertzMindlin.damping_integral(pair, delta, effective_radius, effective_mass)
-            }
-            ContactModel::LinearSpringDashpot {
-                normal_stiffness,
-                tangential_stiffness,
-            } => Self::linear(normal_stiffness, tangential_stiffness).damping_integral(
-                pair,
-                delta,
-                effective_radius,
-                effective_mass,
-            ),
-        }
+        with_law!(self, law => law.damping_integral(pair, delta, effective_radius, effective_mass))
     }
 
     fn normal_energy(&self, pair: &PairCoefficients, delta: f64, effective_radius: f64) -> f64 {
-        match *self {
-            ContactModel::HertzMindlin => HertzMindlin.normal_energy(pair, delta, effective_radius),
-            ContactModel::LinearSpringDashpot {
-                normal_stiffness,
-                tangential_stiffness,
-            } => Self::linear(normal_stiffness, tangential_stiffness).normal_energy(
-                pair,
-                delta,
-                effective_radius,
-            ),
-        }
+        with_law!(self, law => law.normal_energy(pair, delta, effective_radius))
     }
 
     fn contact_time(
@@ -169,40 +145,15 @@ impl ContactLaw for ContactModel {
         effective_mass: f64,
         impact_speed: f64,
     ) -> f64 {
-        match *self {
-            ContactModel::HertzMindlin => {
-                HertzMindlin.contact_time(pair, effective_radius, effective_mass, impact_speed)
-            }
-            ContactModel::LinearSpringDashpot {
-                normal_stiffness,
-                tangential_stiffness,
-            } => Self::linear(normal_stiffness, tangential_stiffness).contact_time(
-                pair,
-                effective_radius,
-                effective_mass,
-                impact_speed,
-            ),
-        }
+        with_law!(self, law => law.contact_time(pair, effective_radius, effective_mass, impact_speed))
     }
 
     fn contact_time_name(&self) -> &'static str {
-        match *self {
-            ContactModel::HertzMindlin => HertzMindlin.contact_time_name(),
-            ContactModel::LinearSpringDashpot {
-                normal_stiffness,
-                tangential_stiffness,
-            } => Self::linear(normal_stiffness, tangential_stiffness).contact_time_name(),
-        }
+        with_law!(self, law => law.contact_time_name())
     }
 
     fn validate(&self) -> Result<()> {
-        match *self {
-            ContactModel::HertzMindlin => HertzMindlin.validate(),
-            ContactModel::LinearSpringDashpot {
-                normal_stiffness,
-                tangential_stiffness,
-            } => Self::linear(normal_stiffness, tangential_stiffness).validate(),
-        }
+        with_law!(self, law => law.validate())
     }
 }
 
