@@ -1,50 +1,54 @@
-//! Shared set-up of the unresolved CFD-DEM benchmarks (seed sections 4.2.1-4.2.2.3):
-//! the Table 4.1 materials and a builder of the coupled box.
+//! Shared by the unresolved CFD-DEM benchmarks (seed sections 4.2.1-4.2.2.3): each keeps its
+//! scene file in its folder (`validation/benchmarks/<name>/scene.toml`); this module parses
+//! it, lets the benchmark change the parameter it varies on the parsed [`Scene`], builds it
+//! through [`proppant::scene::build`] and steps the [`Simulation`] to the scene's end time
+//! with the end test of `proppant run` ([`running`]), so a benchmark runs what a user runs.
 
-use proppant::coupling::unresolved::{CoupledSimulation, CouplingSettings};
-use proppant::dem::{
-    Boundary, DemParameters, DemSystem, Domain, Interaction, Material, MaterialTable, ParticleInit,
-    PlaneWall, TimeStep, Wall, WallShape,
-};
-use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid};
-use proppant::Result;
+use proppant::correlations::SettlingSphere;
+use proppant::coupling::unresolved::UnresolvedCoupling;
+use proppant::dem::DemSystem;
+use proppant::fluid::FluidSolver;
+use proppant::scene::schema::{Coupling, TimeStep};
+use proppant::scene::{Scene, Simulation};
+use proppant::{Error, Result};
+use std::path::Path;
 
-/// Table 4.1: particle diameter [m].
-pub const PARTICLE_DIAMETER: f64 = 500e-6;
-/// Table 4.1: fluid dynamic viscosity [Pa s].
-pub const FLUID_VISCOSITY: f64 = 0.003;
-/// Table 4.1: fluid density [kg/m^3].
-pub const FLUID_DENSITY: f64 = 1000.0;
-/// Table 4.1: Young's modulus [Pa].
-pub const YOUNGS_MODULUS: f64 = 5e6;
-/// Table 4.1: Poisson ratio.
-pub const POISSON_RATIO: f64 = 0.3;
-/// Table 4.1: contact friction.
-pub const FRICTION: f64 = 0.6;
-/// Section 4.2.1: restitution coefficient of the contacts.
-pub const RESTITUTION: f64 = 0.051;
-/// Gravity along -z [m/s^2].
-pub const GRAVITY: f64 = 9.81;
-
-/// Fluid faces of the single-particle box (section 4.2.1): no-slip at z_min; the seed's
-/// zero-gradient faces are modelled as slip side walls and a zero-gradient outlet with
-/// p = 0 on top (a zero-gradient pressure on the sides would not hold hydrostatics).
-pub fn single_particle_fluid_faces() -> Boundaries {
-    Boundaries {
-        faces: [
-            FaceBc::Slip,
-            FaceBc::Slip,
-            FaceBc::Slip,
-            FaceBc::Slip,
-            FaceBc::NO_SLIP,
-            FaceBc::Outlet,
-        ],
-    }
+/// Parse and validate a benchmark's scene text; `file` is its path from the repository root
+/// (named in every error).
+pub fn parse(text: &str, file: &str) -> Result<Scene> {
+    Scene::from_toml_str(text, file)
 }
 
-/// A cubic-cell grid of `cells` cells of edge `h` with its corner at the origin.
-pub fn grid(cells: [usize; 3], h: f64) -> Result<Grid> {
-    Grid::new(cells[0], cells[1], cells[2], h, [0.0; 3])
+/// Validate a (changed) scene again and build it as `proppant run` does.
+pub fn build(scene: &Scene, file: &str) -> Result<Simulation> {
+    proppant::scene::validate::validate(scene, file)?;
+    proppant::scene::build(scene, Path::new(file))
+}
+
+/// Whether `proppant run` would take another step: the simulated time is below the scene's
+/// end time by more than a millionth of a step (the end test of `src/scene/run.rs`).
+pub fn running(sim: &Simulation) -> bool {
+    sim.time() < sim.scene().time.end - 1e-6 * sim.dt()
+}
+
+fn missing(what: &str) -> Error {
+    Error::Fault(format!("the benchmark scene has no {what}"))
+}
+
+/// The DEM system of a built scene (an error if the scene has no particles).
+pub fn dem(sim: &Simulation) -> Result<&DemSystem> {
+    sim.dem().ok_or_else(|| missing("particles"))
+}
+
+/// The fluid of a built scene (an error if the scene has no `[fluid]`).
+pub fn fluid(sim: &Simulation) -> Result<&FluidSolver> {
+    sim.fluid().ok_or_else(|| missing("[fluid]"))
+}
+
+/// The unresolved coupling of a built scene.
+pub fn coupling(sim: &Simulation) -> Result<&UnresolvedCoupling> {
+    sim.unresolved()
+        .ok_or_else(|| missing("unresolved [coupling]"))
 }
 
 /// Cells per axis so that `cells * h` covers at least `length` (at least 3 cells).
@@ -52,39 +56,65 @@ pub fn cells_covering(length: f64, h: f64) -> usize {
     ((length / h - 1e-9).ceil() as usize).max(3)
 }
 
-/// A DEM system of one material (Table 4.1 with density `particle_density`) in `domain`,
-/// fixed time step `dt`.
-pub fn dem_system(particle_density: f64, domain: Domain, dt: f64) -> Result<DemSystem> {
-    let material = Material::new(particle_density, YOUNGS_MODULUS, POISSON_RATIO)?;
-    let table = MaterialTable::single(material, Interaction::new(RESTITUTION, FRICTION, 0.0)?);
-    let params = DemParameters::default()
-        .with_gravity([0.0, 0.0, -GRAVITY])
-        .with_time_step(TimeStep::Fixed(dt));
-    DemSystem::new(table, domain, params)
+/// Cubic cells of edge `h` over a cubic box of whole cells covering `length` (the seed's
+/// 8 mm box at any mesh ratio); returns the box edge `n h` [m].
+pub fn set_cubic_grid(scene: &mut Scene, h: f64, length: f64) -> Result<f64> {
+    let n = cells_covering(length, h);
+    let side = n as f64 * h;
+    let fluid = scene.fluid.as_mut().ok_or_else(|| missing("[fluid]"))?;
+    fluid.cell_size = h;
+    scene.domain.size = [side; 3];
+    Ok(side)
 }
 
-/// One particle of diameter d released at rest at `position` in a closed box with a DEM
-/// plane wall at z = 0, coupled to a fluid on `grid` with the single-particle faces.
-pub fn single_particle(
-    grid: Grid,
-    particle_density: f64,
-    position: [f64; 3],
-    dem_dt: f64,
-    settings: CouplingSettings,
-) -> Result<CoupledSimulation> {
-    let ext = grid.extent();
-    let domain = Domain::new([0.0; 3], ext, [Boundary::Open; 3])?;
-    let mut dem = dem_system(particle_density, domain, dem_dt)?;
-    dem.add_wall(Wall::new(
-        WallShape::Plane(PlaneWall::new([0.0; 3], [0.0, 0.0, 1.0])?),
-        0,
-    ))?;
-    dem.add_particle(ParticleInit::at(position, 0.5 * PARTICLE_DIAMETER, 0))?;
-    let fluid = FluidSolver::new(
-        grid,
-        single_particle_fluid_faces(),
-        FLUID_DENSITY,
-        FLUID_VISCOSITY,
-    )?;
-    CoupledSimulation::new(fluid, dem, settings)
+/// The scene's unresolved coupling section, to change its model, drag, scheme or interval.
+pub fn unresolved_section(scene: &mut Scene) -> Result<&mut Coupling> {
+    match &mut scene.coupling {
+        c @ Coupling::Unresolved { .. } => Ok(c),
+        _ => Err(missing("unresolved [coupling]")),
+    }
+}
+
+/// Set the DEM step [s] and the DEM steps per CFD step.
+pub fn set_time_steps(scene: &mut Scene, dem_dt: f64, steps_per_cfd_step: usize) -> Result<()> {
+    scene.time.dem_dt = TimeStep::Fixed(dem_dt);
+    if let Coupling::Unresolved { interval, .. } = unresolved_section(scene)? {
+        *interval = steps_per_cfd_step;
+    }
+    Ok(())
+}
+
+/// Set the density of the scene's first material [kg/m^3].
+pub fn set_particle_density(scene: &mut Scene, density: f64) -> Result<()> {
+    let material = scene
+        .materials
+        .first_mut()
+        .ok_or_else(|| missing("[[materials]]"))?;
+    material.density = density;
+    Ok(())
+}
+
+/// The settling sphere of the scene's first particle group in its fluid (for the terminal
+/// velocity of eqs 1.1-1.3 and the Stokes number of eq 4.2).
+pub fn settling_sphere(scene: &Scene) -> Result<SettlingSphere> {
+    let group = scene
+        .particles
+        .first()
+        .ok_or_else(|| missing("particles"))?;
+    let material = scene
+        .materials
+        .iter()
+        .find(|m| m.name == group.material)
+        .ok_or_else(|| missing("material of the first particle group"))?;
+    let fluid = scene.fluid.as_ref().ok_or_else(|| missing("[fluid]"))?;
+    let g = scene.gravity;
+    Ok(SettlingSphere {
+        particle_diameter: group
+            .diameter
+            .ok_or_else(|| missing("single particle diameter"))?,
+        particle_density: material.density,
+        fluid_density: fluid.density,
+        fluid_viscosity: fluid.viscosity,
+        gravity: (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt(),
+    })
 }

@@ -11,12 +11,14 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::coupling::unresolved::{
-    CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling, VoidFractionScheme,
-};
 use proppant::Result;
 
-/// Release gap between the particle and the wall [m] (h_starting of eq 4.1).
+/// The benchmark's scene (the quick tier's first case), read as `proppant run` reads it.
+pub const SCENE: &str = include_str!("scene.toml");
+/// Its path from the repository root (named in errors, and what `proppant check` accepts).
+pub const SCENE_FILE: &str = "validation/benchmarks/unresolved_rebound/scene.toml";
+
+/// Release gap between the particle and the wall [m] (h_starting of eq 4.1; the scene's).
 pub const RELEASE_GAP: f64 = 4.5e-3;
 /// Seed Table 4.2: (density, pre-impact Stokes number, restitution).
 pub const SEED_TABLE_4_2: [(f64, f64, f64); 3] = [
@@ -26,6 +28,8 @@ pub const SEED_TABLE_4_2: [(f64, f64, f64); 3] = [
 ];
 /// Bar: St_p within 10 % of the seed's.
 const STOKES_TOLERANCE_PCT: f64 = 10.0;
+/// Bar: e within 10 % of the seed's Table 4.2 value (the tolerance of its St_p column).
+const RESTITUTION_TOLERANCE_PCT: f64 = 10.0;
 /// Bar: e below 2 %.
 const RESTITUTION_BAR: f64 = 0.02;
 
@@ -44,49 +48,41 @@ pub struct Drop {
     pub trajectory: Vec<(f64, f64)>,
 }
 
-/// Drop one particle of `density` with DEM step `dem_dt` and `interval` DEM steps per CFD step.
-pub fn drop(
-    density: f64,
-    x_over_d: f64,
-    dem_dt: f64,
-    interval: usize,
-    progress: &dyn Progress,
-    case: &str,
-) -> Result<Drop> {
-    let d = scene::PARTICLE_DIAMETER;
-    let r = 0.5 * d;
-    let h = x_over_d * d;
-    let n = scene::cells_covering(8e-3, h);
-    let grid = scene::grid([n, n, n], h)?;
-    let side = n as f64 * h;
-    let settings = CouplingSettings {
-        model: CouplingModel::ModelA,
-        drag: SuspensionDragLaw::DiFelice,
-        scheme: VoidFractionScheme::Divided,
-        dem_steps_per_cfd_step: interval,
-        velocity_sampling: VelocitySampling::Kernel,
-    };
-    let start = [0.5 * side, 0.5 * side, RELEASE_GAP + r];
-    let mut sim = scene::single_particle(grid, density, start, dem_dt, settings)?;
-    let mass = sim.dem.particles().mass[0];
-    let end_time = 0.25;
+/// The benchmark's scene with particle `density`, DEM step `dem_dt` and `interval` DEM steps
+/// per CFD step.
+pub fn drop_scene(density: f64, dem_dt: f64, interval: usize) -> Result<proppant::scene::Scene> {
+    let mut s = scene::parse(SCENE, SCENE_FILE)?;
+    scene::set_particle_density(&mut s, density)?;
+    scene::set_time_steps(&mut s, dem_dt, interval)?;
+    Ok(s)
+}
+
+/// Drop the particle of `drop_scene` (built through `proppant::scene::build`, stepped as
+/// `proppant run` steps it) and measure its impact and rebound.
+pub fn drop(s: &proppant::scene::Scene, progress: &dyn Progress, case: &str) -> Result<Drop> {
+    let mut sim = scene::build(s, SCENE_FILE)?;
+    let sphere = scene::settling_sphere(s)?;
+    let r = 0.5 * sphere.particle_diameter;
+    let mass = scene::dem(&sim)?.particles().mass[0];
+    let end_time = s.time.end;
     let mut trajectory = Vec::new();
     let mut impact_speed = None;
     let mut separated_at = None;
     let mut peak: f64 = 0.0;
-    'outer: while sim.time() < end_time {
-        // DEM sub-steps are taken inside the coupled step; watch them at DEM resolution
+    'outer: while scene::running(&sim) {
+        // DEM sub-steps are taken inside the coupled step; watch them at CFD-step resolution
         // by stepping the coupling once and sampling the state it leaves.
-        let before = (
-            sim.dem.particles().position[0][2] - r,
-            sim.dem.particles().velocity[0][2],
-        );
+        let before = {
+            let p = scene::dem(&sim)?.particles();
+            (p.position[0][2] - r, p.velocity[0][2])
+        };
         sim.step()?;
-        let gap = sim.dem.particles().position[0][2] - r;
-        let vz = sim.dem.particles().velocity[0][2];
+        let p = scene::dem(&sim)?.particles();
+        let gap = p.position[0][2] - r;
+        let vz = p.velocity[0][2];
         trajectory.push((sim.time(), gap));
         if impact_speed.is_none() && gap <= 0.0 {
-            // speed at the last sample before contact; refined below by a DEM-step replay
+            // speed at the last sample before contact
             impact_speed = Some(-before.1);
         }
         if impact_speed.is_some() {
@@ -115,7 +111,7 @@ pub fn drop(
     let stokes_number = proppant::correlations::collision_stokes_number(
         mass,
         impact_speed,
-        scene::FLUID_VISCOSITY,
+        sphere.fluid_viscosity,
         r,
     )?;
     Ok(Drop {
@@ -182,7 +178,7 @@ impl Benchmark for UnresolvedRebound {
         for (density, seed_st, seed_e) in SEED_TABLE_4_2 {
             let case = format!("rho={density}");
             let started = std::time::Instant::now();
-            let drop = drop(density, 3.33, dem_dt, interval, progress, &case)?;
+            let drop = drop(&drop_scene(density, dem_dt, interval)?, progress, &case)?;
             let wall = started.elapsed().as_secs_f64();
             out.measurements.push(
                 Measurement::relative(
@@ -195,8 +191,14 @@ impl Benchmark for UnresolvedRebound {
                 .with_wall_s(wall),
             );
             out.measurements.push(
-                Measurement::reported(&case, "restitution", drop.restitution, seed_e)
-                    .with_wall_s(wall),
+                Measurement::relative(
+                    &case,
+                    "restitution",
+                    drop.restitution,
+                    seed_e,
+                    RESTITUTION_TOLERANCE_PCT,
+                )
+                .with_wall_s(wall),
             );
             // the bar itself: e below 2 % (absolute, against zero rebound)
             out.measurements.push(
