@@ -11,23 +11,26 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling,
-    VoidFractionScheme,
-};
-use proppant::dem::{Boundary, Domain, ParticleInit};
-use proppant::fluid::{Boundaries, FluidSolver};
+use proppant::scene::schema::{Coupling, CouplingModel, Placement, TimeStep};
+use proppant::scene::Scene;
 use proppant::Result;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Particle density of section 4.2.2.3 [kg/m^3].
-pub const PARTICLE_DENSITY: f64 = 2600.0;
+/// The benchmark's scene (the quick tier's case), read as `proppant run` reads it.
+pub const SCENE: &str = include_str!("scene.toml");
+/// Its path from the repository root (named in errors, and what `proppant check` accepts).
+pub const SCENE_FILE: &str = "validation/benchmarks/sludge_line/scene.toml";
+/// Particle diameter of the scene [m] (Table 4.1).
+pub const PARTICLE_DIAMETER: f64 = 500e-6;
 /// Concentrations of Fig 4.4.
 pub const CONCENTRATIONS: [f64; 5] = [0.10, 0.20, 0.30, 0.40, 0.50];
 /// Bars on the mean error over the concentrations [%].
 const MODEL_A_MEAN_BAR_PCT: f64 = 8.0;
 const MODEL_B_MEAN_BAR_PCT: f64 = 10.0;
+/// Bar of steady hindered settling: the rate over the second half of the measuring window
+/// within 3 % of the rate over its first half (issue 17).
+const STEADY_TOLERANCE_PCT: f64 = 3.0;
 /// The sludge line is the mean height of the uppermost 0.5 % of particles, at least this many.
 const MIN_TOP_COUNT: usize = 10;
 /// Random sequential addition is used up to this concentration, a randomly vacated and
@@ -39,7 +42,8 @@ const RSA_LIMIT: f64 = 0.35;
 pub struct SludgeControls {
     /// Cells across x and y, and along z, at x_cfd = 3.33 d.
     pub cells: [usize; 3],
-    pub dem_dt: f64,
+    /// DEM step: None = the scene's (the time-step guard's, `dem_dt = "auto"`) [s].
+    pub dem_dt: Option<f64>,
     pub dem_steps_per_cfd_step: usize,
     /// The run lasts at least this long [s] ...
     pub min_end_time: f64,
@@ -55,21 +59,21 @@ impl SludgeControls {
     pub fn full() -> Self {
         Self {
             cells: [5, 5, 14],
-            dem_dt: 2e-7,
+            dem_dt: Some(2e-7),
             dem_steps_per_cfd_step: 100,
             min_end_time: 0.3,
             cell_crossings: 3.0,
         }
     }
-    /// Quick: 3 x 3 x 5 cells (5 x 5 x 8.3 mm), DEM dt 2e-6 s (Hertz guard at 4 % of
-    /// T_Hertz), 10 DEM steps per CFD step (the seed's 2e-5 s; the explicit drag exchange
-    /// at C = 50 % diverges with 1e-4 s), C = 10 % only, for 2.5 cell heights of travel
-    /// (~0.15 s): one to leave the top cell, 1.5 measured. Denser suspensions settle
+    /// Quick (the scene file's): 3 x 3 x 5 cells (5 x 5 x 8.3 mm), the DEM step of the
+    /// time-step guard, 10 DEM steps per CFD step (about the seed's 2e-5 s; the explicit drag
+    /// exchange at C = 50 % diverges with 1e-4 s), C = 10 % only, for 2.5 cell heights of
+    /// travel (~0.15 s): one to leave the top cell, 1.5 measured. Denser suspensions settle
     /// slower and hold more particles: C = 30 % would need ~0.45 s and ~3x the particles.
     pub fn quick() -> Self {
         Self {
             cells: [3, 3, 5],
-            dem_dt: 2e-6,
+            dem_dt: None,
             dem_steps_per_cfd_step: 10,
             min_end_time: 0.05,
             cell_crossings: 2.5,
@@ -78,7 +82,7 @@ impl SludgeControls {
 
     /// End time of the run at concentration `c` [s].
     pub fn end_time(&self, c: f64) -> Result<f64> {
-        let h = 3.33 * scene::PARTICLE_DIAMETER;
+        let h = 3.33 * PARTICLE_DIAMETER;
         Ok(self
             .min_end_time
             .max(self.cell_crossings * h / richardson_zaki_rate(c)?))
@@ -214,9 +218,16 @@ pub struct SludgeRun {
     pub concentration_placed: f64,
     /// (time, mean height of the uppermost particles) per CFD step.
     pub sludge_line: Vec<(f64, f64)>,
+    /// Particles at the start, and how many of the uppermost form the sludge line.
+    pub count: usize,
+    pub top_count: usize,
     /// Settling rate of the sludge line from the time it has left its top fluid cell to
     /// the end [m/s] (NaN when it never left it).
     pub settling_rate: f64,
+    /// The same rate over the first and the second half of that window [m/s] (steady
+    /// hindered settling: the two agree).
+    pub rate_first_half: f64,
+    pub rate_second_half: f64,
     /// Start of the measuring window [s].
     pub window_start: f64,
     /// Particles x DEM steps of the run, and its wall time [s] (fluid solve included).
@@ -224,49 +235,35 @@ pub struct SludgeRun {
     pub wall_s: f64,
 }
 
-/// The coupled suspension at concentration `c` with `model` (and the placed concentration).
-pub fn build(
-    c: f64,
-    model: CouplingModel,
-    controls: SludgeControls,
-) -> Result<(CoupledSimulation, f64)> {
-    let d = scene::PARTICLE_DIAMETER;
-    let h = 3.33 * d;
-    let grid = scene::grid(controls.cells, h)?;
-    let extent = grid.extent();
-    let domain = Domain::new(
-        [0.0; 3],
-        extent,
-        [Boundary::Periodic, Boundary::Periodic, Boundary::Destroy],
-    )?;
-    let mut dem = scene::dem_system(PARTICLE_DENSITY, domain, controls.dem_dt)?;
-    // the quick tier's coarse step is refused by the default guard (2-5 % of T_Hertz);
-    // settling contacts are slow (|v| < 0.1 m/s), so allow up to 10 % of T_Hertz there
-    dem.set_params(
-        dem.params()
-            .with_hertz_fraction(dem.params().hertz_fraction().max(controls.dem_dt / 5e-5)),
-    )?;
-    let positions = place(c, extent, d, 1954 + (100.0 * c) as u64);
-    for x in &positions {
-        dem.add_particle(ParticleInit::at(*x, 0.5 * d, 0))?;
+/// The benchmark's scene at concentration `c` with `model` and the box and steps of
+/// `controls`; it runs for [`SludgeControls::end_time`].
+pub fn sludge_scene(c: f64, model: CouplingModel, controls: SludgeControls) -> Result<Scene> {
+    let mut s = scene::parse(SCENE, SCENE_FILE)?;
+    let h = 3.33 * PARTICLE_DIAMETER;
+    s.domain.size = controls.cells.map(|n| n as f64 * h);
+    if let Some(fluid) = s.fluid.as_mut() {
+        fluid.cell_size = h;
     }
-    let placed = positions.len() as f64 * std::f64::consts::PI * d * d * d
-        / 6.0
-        / (extent[0] * extent[1] * extent[2]);
-    let fluid = FluidSolver::new(
-        grid,
-        Boundaries::channel_z_walls(),
-        scene::FLUID_DENSITY,
-        scene::FLUID_VISCOSITY,
-    )?;
-    let settings = CouplingSettings {
-        model,
-        drag: SuspensionDragLaw::DiFelice,
-        scheme: VoidFractionScheme::Divided,
-        dem_steps_per_cfd_step: controls.dem_steps_per_cfd_step,
-        velocity_sampling: VelocitySampling::Kernel,
-    };
-    Ok((CoupledSimulation::new(fluid, dem, settings)?, placed))
+    if let Some(dt) = controls.dem_dt {
+        s.time.dem_dt = TimeStep::Fixed(dt);
+    }
+    s.time.end = controls.end_time(c)?;
+    if let Coupling::Unresolved {
+        model: m, interval, ..
+    } = scene::unresolved_section(&mut s)?
+    {
+        *m = model;
+        *interval = controls.dem_steps_per_cfd_step;
+    }
+    let extent = s.domain.size;
+    let group = s.particles.first_mut().ok_or_else(|| {
+        proppant::Error::Fault("the sludge-line scene has no particle group".into())
+    })?;
+    // the benchmark's own periodic placement, given to the scene as explicit positions
+    group.placement = Placement::Explicit;
+    group.volume_fraction = None;
+    group.positions = place(c, extent, PARTICLE_DIAMETER, 1954 + (100.0 * c) as u64);
+    Ok(s)
 }
 
 /// Settle the suspension at concentration `c` with `model`. The sludge line is the mean
@@ -283,19 +280,25 @@ pub fn settle(
     case: &str,
 ) -> Result<SludgeRun> {
     let started = std::time::Instant::now();
-    let end_time = controls.end_time(c)?;
-    let (mut sim, placed) = build(c, model, controls)?;
-    let h = sim.fluid.grid.h;
-    let count = sim.dem.particles().len();
+    let s = sludge_scene(c, model, controls)?;
+    let end_time = s.time.end;
+    let mut sim = scene::build(&s, SCENE_FILE)?;
+    let h = scene::fluid(&sim)?.grid.h;
+    let count = scene::dem(&sim)?.particles().len();
+    let extent = s.domain.size;
+    let d = PARTICLE_DIAMETER;
+    let placed =
+        count as f64 * std::f64::consts::PI * d * d * d / 6.0 / (extent[0] * extent[1] * extent[2]);
     let top_count = ((0.005 * count as f64).round() as usize).max(MIN_TOP_COUNT);
     let mut line = Vec::new();
     let mut heights: Vec<f64> = Vec::with_capacity(count);
     let mut particle_steps = 0.0;
-    while sim.time() < end_time {
-        particle_steps += (sim.dem.particles().len() * controls.dem_steps_per_cfd_step) as f64;
+    while scene::running(&sim) {
+        particle_steps +=
+            (scene::dem(&sim)?.particles().len() * controls.dem_steps_per_cfd_step) as f64;
         sim.step()?;
         heights.clear();
-        heights.extend(sim.dem.particles().position.iter().map(|x| x[2]));
+        heights.extend(scene::dem(&sim)?.particles().position.iter().map(|x| x[2]));
         if heights.len() < top_count {
             break;
         }
@@ -311,28 +314,53 @@ pub fn settle(
         .position(|p| p.1 <= start_height - h)
         .unwrap_or(line.len());
     let tail = &line[first..];
-    let n = tail.len() as f64;
-    let (mt, mz) = tail
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (t, z)| (a + t / n, b + z / n));
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (t, z) in tail {
-        sxy += (t - mt) * (z - mz);
-        sxx += (t - mt) * (t - mt);
-    }
-    let settling_rate = if tail.len() >= MIN_WINDOW_SAMPLES {
-        -sxy / sxx
-    } else {
-        f64::NAN
-    };
+    let (first_half, second_half) = tail.split_at(tail.len() / 2);
     Ok(SludgeRun {
         concentration_placed: placed,
+        top_count,
+        count,
         window_start: tail.first().map(|p| p.0).unwrap_or(f64::NAN),
+        settling_rate: settling_rate(tail),
+        rate_first_half: settling_rate(first_half),
+        rate_second_half: settling_rate(second_half),
         sludge_line: line,
-        settling_rate,
         particle_steps,
         wall_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// Downward rate of a (time, height) series: minus its least-squares slope [m/s]; NaN with
+/// fewer than [`MIN_WINDOW_SAMPLES`] samples.
+fn settling_rate(points: &[(f64, f64)]) -> f64 {
+    if points.len() < MIN_WINDOW_SAMPLES {
+        return f64::NAN;
+    }
+    let n = points.len() as f64;
+    let (mt, mz) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (t, z)| (a + t / n, b + z / n));
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (t, z) in points {
+        sxy += (t - mt) * (z - mz);
+        sxx += (t - mt) * (t - mt);
+    }
+    -sxy / sxx
+}
+
+/// The bar of a model's rates [%] (issue 6).
+fn mean_bar(model: CouplingModel) -> f64 {
+    match model {
+        CouplingModel::A => MODEL_A_MEAN_BAR_PCT,
+        CouplingModel::B => MODEL_B_MEAN_BAR_PCT,
+    }
+}
+
+/// The row label of a coupling model.
+fn model_label(model: CouplingModel) -> &'static str {
+    match model {
+        CouplingModel::A => "model-a",
+        CouplingModel::B => "model-b",
+    }
 }
 
 /// Fewest CFD steps in the measuring window for a rate to be reported.
@@ -340,18 +368,13 @@ const MIN_WINDOW_SAMPLES: usize = 20;
 
 /// Single-particle terminal velocity and Reynolds number, eqs 1.1-1.3.
 fn single_particle() -> Result<(f64, f64)> {
-    let sphere = proppant::correlations::SettlingSphere {
-        particle_diameter: scene::PARTICLE_DIAMETER,
-        particle_density: PARTICLE_DENSITY,
-        fluid_density: scene::FLUID_DENSITY,
-        fluid_viscosity: scene::FLUID_VISCOSITY,
-        gravity: scene::GRAVITY,
-    };
+    let sphere = scene::settling_sphere(&scene::parse(SCENE, SCENE_FILE)?)?;
     let v_t = proppant::correlations::terminal_velocity(
         &sphere,
         proppant::correlations::SingleSphereDrag::DallaValle,
     )?;
-    let re = scene::FLUID_DENSITY * v_t * scene::PARTICLE_DIAMETER / scene::FLUID_VISCOSITY;
+    // eq 1.2
+    let re = sphere.fluid_density * v_t * sphere.particle_diameter / sphere.fluid_viscosity;
     Ok((v_t, re))
 }
 
@@ -400,7 +423,7 @@ impl Benchmark for SludgeLine {
     }
     fn resolutions(&self, tier: Tier) -> Vec<Resolution> {
         let _ = tier;
-        vec![Resolution::new("x/d=3.33", 3.33 * scene::PARTICLE_DIAMETER)]
+        vec![Resolution::new("x/d=3.33", 3.33 * PARTICLE_DIAMETER)]
     }
     fn run(
         &self,
@@ -429,22 +452,41 @@ impl Benchmark for SludgeLine {
             [first, .., last] => format!("{}-{}", label_c(*first), label_c(*last)),
             [] => String::new(),
         };
-        for model in [CouplingModel::ModelA, CouplingModel::ModelB] {
+        for model in [CouplingModel::A, CouplingModel::B] {
             let mut errors = Vec::new();
             let mut wall_total = 0.0;
             let (mut steps_total, mut cost_wall) = (0.0, 0.0);
             for &c in concentrations {
-                let case = format!("{}-C={}", model.label(), label_c(c));
+                let case = format!("{}-C={}", model_label(model), label_c(c));
                 let run = settle(c, model, controls, progress, &case)?;
                 let wall = run.wall_s;
                 wall_total += wall;
                 steps_total += run.particle_steps;
                 cost_wall += wall;
                 let reference = richardson_zaki_rate(run.concentration_placed)?;
-                let m = Measurement::reported(&case, "settling-rate", run.settling_rate, reference)
-                    .with_wall_s(wall);
+                let bar = mean_bar(model);
+                let m = Measurement::relative(
+                    &case,
+                    "settling-rate",
+                    run.settling_rate,
+                    reference,
+                    bar,
+                )
+                .with_wall_s(wall);
                 errors.push(m.error_pct);
                 out.measurements.push(m);
+                // steady hindered settling (issue 17): the rate over the second half of the
+                // window against the rate over its first half
+                out.measurements.push(
+                    Measurement::relative(
+                        &case,
+                        "settling-rate second half vs first half",
+                        run.rate_second_half,
+                        run.rate_first_half,
+                        STEADY_TOLERANCE_PCT,
+                    )
+                    .with_wall_s(wall),
+                );
                 fig = fig.with_series(Series::new(
                     case.clone(),
                     run.sludge_line.clone(),
@@ -452,19 +494,27 @@ impl Benchmark for SludgeLine {
                 ));
                 let end = run.sludge_line.last().map(|p| p.0).unwrap_or(0.0);
                 out.notes.push(format!(
-                    "{case}: placed C = {:.3}, sludge-line rate {:.4e} m/s (fitted over {:.3}-{:.3} s, after \
-                     the line left its top cell) vs Richardson-Zaki {:.4e} m/s",
-                    run.concentration_placed, run.settling_rate, run.window_start, end, reference
+                    "{case}: placed C = {:.3} ({} particles; the sludge line is the mean height of the \
+                     uppermost {}, {:.1} %), sludge-line rate {:.4e} m/s (fitted over {:.3}-{:.3} s, after \
+                     the line left its top cell; first / second half of that window {:.4e} / {:.4e} m/s) \
+                     vs Richardson-Zaki {:.4e} m/s",
+                    run.concentration_placed,
+                    run.count,
+                    run.top_count,
+                    100.0 * run.top_count as f64 / run.count as f64,
+                    run.settling_rate,
+                    run.window_start,
+                    end,
+                    run.rate_first_half,
+                    run.rate_second_half,
+                    reference
                 ));
             }
             let mean = errors.iter().sum::<f64>() / errors.len() as f64;
-            let bar = match model {
-                CouplingModel::ModelA => MODEL_A_MEAN_BAR_PCT,
-                CouplingModel::ModelB => MODEL_B_MEAN_BAR_PCT,
-            };
+            let bar = mean_bar(model);
             out.measurements.push(
                 Measurement::absolute(
-                    format!("{}-mean-C={span}", model.label()),
+                    format!("{}-mean-C={span}", model_label(model)),
                     "mean-error-pct-abs",
                     mean,
                     0.0,
@@ -476,8 +526,8 @@ impl Benchmark for SludgeLine {
             // fraction, forces, DEM sub-steps) per particle and DEM step; no peer publishes it.
             out.measurements.push(
                 Measurement::absolute(
-                    format!("{}-C={span}", model.label()),
-                    "coupled-ns-per-particle-step-abs",
+                    format!("{}-C={span}", model_label(model)),
+                    "cost: coupled-ns-per-particle-step",
                     1e9 * cost_wall / steps_total,
                     0.0,
                     f64::INFINITY,

@@ -10,21 +10,33 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::coupling::unresolved::{
-    CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling, VoidFractionScheme,
-};
+use proppant::coupling::unresolved::{SuspensionDragLaw, VoidFractionScheme};
+use proppant::scene::schema::{Coupling, CouplingModel, VelocitySampling};
+use proppant::scene::Scene;
 use proppant::Result;
 
-/// Particle density of section 4.2.2.1 [kg/m^3].
-pub const PARTICLE_DENSITY: f64 = 2400.0;
+/// The benchmark's scene (one quick-tier case), read as `proppant run` reads it.
+pub const SCENE: &str = include_str!("scene.toml");
+/// Its path from the repository root (named in errors, and what `proppant check` accepts).
+pub const SCENE_FILE: &str = "validation/benchmarks/terminal_velocity/scene.toml";
+
+/// Particle diameter of the scene [m] (Table 4.1; the cell size is x/d times this).
+pub const PARTICLE_DIAMETER: f64 = 500e-6;
 /// Length of the seed's box [m] (each grid covers at least this, whole cells).
 const BOX: f64 = 8e-3;
-/// Gate: Di Felice within 1 % for x/d 1.67-6.66 (divided, smoothed; both models).
+/// Gate: the project's schemes (Di Felice, divided with the smoothed sampling and the
+/// smoothed scheme) within 1 % for x/d 1.67-6.66, both models (issue 17).
 const DIFELICE_TOLERANCE_PCT: f64 = 1.0;
 /// Gate: smoothed scheme at x/d = 1.0 within 3 %, and stable.
 const FINE_TOLERANCE_PCT: f64 = 3.0;
 /// Gate: velocity standard deviation over the last half below 1 % of its mean.
 const STABILITY_TOLERANCE_PCT: f64 = 1.0;
+/// The seed's own mean errors at x_cfd/d = 3.2 (section 4.2.2.1, Fig 4.2) [%]: the bars of
+/// the seed's scheme (the divided void fraction, default sampling), Model A and B.
+const SEED_DIFELICE_A_PCT: f64 = 1.7;
+const SEED_DIFELICE_B_PCT: f64 = 1.3;
+const SEED_KOCHHILL_A_PCT: f64 = 1.8;
+const SEED_KOCHHILL_B_PCT: f64 = 12.3;
 
 /// The time series of one settling run.
 #[derive(Debug, Clone)]
@@ -62,8 +74,8 @@ impl SettlingControls {
             stop_height: 1.5e-3,
         }
     }
-    /// Quick tier: a CFD step of 2e-4 s (CFL ~ 0.015 at x/d = 1, ~50 steps per particle
-    /// response time); the DEM dt is free here (no contacts).
+    /// Quick tier (the scene file's): a CFD step of 2e-4 s (CFL ~ 0.015 at x/d = 1, ~50
+    /// steps per particle response time); the DEM dt is free here (no contacts).
     pub fn quick() -> Self {
         Self {
             dem_dt: 1e-6,
@@ -74,80 +86,99 @@ impl SettlingControls {
     }
 }
 
-/// Settle one particle at mesh ratio `x_over_d` with the coupling `physics` (model, drag,
-/// scheme, sampling; its coupling interval is replaced by the one of `controls`).
+/// The benchmark's scene at mesh ratio `x_over_d` for `case` and `controls`: cells of
+/// x/d times the diameter over a box of whole cells covering 8 mm, the particle at rest at
+/// the box centre 1 mm below the top.
+pub fn settling_scene(x_over_d: f64, case: &Case, controls: SettlingControls) -> Result<Scene> {
+    let mut s = scene::parse(SCENE, SCENE_FILE)?;
+    let side = scene::set_cubic_grid(&mut s, x_over_d * PARTICLE_DIAMETER, BOX)?;
+    let group = s.particles.first_mut().ok_or_else(|| {
+        proppant::Error::Fault("the terminal-velocity scene has no particle".into())
+    })?;
+    group.positions = vec![[0.5 * side, 0.5 * side, side - 1e-3]];
+    scene::set_time_steps(&mut s, controls.dem_dt, controls.dem_steps_per_cfd_step)?;
+    s.time.end = controls.end_time;
+    if let Coupling::Unresolved {
+        model,
+        drag,
+        void_fraction,
+        velocity_sampling,
+        ..
+    } = scene::unresolved_section(&mut s)?
+    {
+        *model = case.model;
+        *drag = case.drag;
+        *void_fraction = case.scheme;
+        *velocity_sampling = case.sampling;
+    }
+    Ok(s)
+}
+
+/// Settle the particle of `s` (built through `proppant::scene::build`, stepped as `proppant
+/// run` steps it) until the scene's end time or until its centre is below `stop_height`.
 pub fn settle(
-    x_over_d: f64,
-    physics: CouplingSettings,
-    controls: SettlingControls,
+    s: &Scene,
+    stop_height: f64,
     progress: &dyn Progress,
     case: &str,
 ) -> Result<SettlingRun> {
-    let h = x_over_d * scene::PARTICLE_DIAMETER;
-    let n = scene::cells_covering(BOX, h);
-    let grid = scene::grid([n, n, n], h)?;
-    let side = n as f64 * h;
-    // released 1 mm below the top, at the box centre
-    let start = [0.5 * side, 0.5 * side, side - 1e-3];
-    let settings = CouplingSettings {
-        dem_steps_per_cfd_step: controls.dem_steps_per_cfd_step,
-        ..physics
-    };
-    let mut sim = scene::single_particle(grid, PARTICLE_DENSITY, start, controls.dem_dt, settings)?;
+    let mut sim = scene::build(s, SCENE_FILE)?;
+    let end_time = s.time.end;
     let mut time = Vec::new();
     let mut speed = Vec::new();
     let mut sampled = Vec::new();
-    while sim.time() < controls.end_time {
+    while scene::running(&sim) {
         sim.step()?;
-        let p = sim.dem.particles();
+        let p = scene::dem(&sim)?.particles();
         time.push(sim.time());
         speed.push(-p.velocity[0][2]);
         // the fluid velocity the drag used, from the fluid after this step's CFD solve
-        sampled.push(-sim.coupling.sampled_velocities()[0][2]);
-        if p.position[0][2] < controls.stop_height {
+        sampled.push(-scene::coupling(&sim)?.sampled_velocities()[0][2]);
+        if p.position[0][2] < stop_height {
             break;
         }
-        progress.update(case, sim.time() / controls.end_time);
+        progress.update(case, sim.time() / end_time);
     }
+    Ok(settling_statistics(time, speed, &sampled))
+}
+
+/// The statistics of a settling series (one sample per CFD step, the initial state
+/// excluded): mean and relative standard deviation of the speed over the last half, and the
+/// mean sampled fluid velocity over that half relative to the mean speed.
+pub fn settling_statistics(time: Vec<f64>, speed: Vec<f64>, sampled: &[f64]) -> SettlingRun {
     let half = time.len() / 2;
     let tail = &speed[half..];
     let mean = tail.iter().sum::<f64>() / tail.len() as f64;
     let var = tail.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / tail.len() as f64;
     let sampled_mean = sampled[half..].iter().sum::<f64>() / tail.len() as f64;
-    Ok(SettlingRun {
+    SettlingRun {
         time,
         speed,
         mean_speed: mean,
         relative_std: var.sqrt() / mean.abs(),
         self_induced_ratio: sampled_mean / mean,
-    })
+    }
 }
 
-/// Reference terminal velocity, eqs 1.1-1.3 (Dalla Valle C_D).
+/// Reference terminal velocity, eqs 1.1-1.3 (Dalla Valle C_D), of the scene's particle.
 pub fn reference_terminal_velocity() -> Result<f64> {
-    let sphere = proppant::correlations::SettlingSphere {
-        particle_diameter: scene::PARTICLE_DIAMETER,
-        particle_density: PARTICLE_DENSITY,
-        fluid_density: scene::FLUID_DENSITY,
-        fluid_viscosity: scene::FLUID_VISCOSITY,
-        gravity: scene::GRAVITY,
-    };
+    let sphere = scene::settling_sphere(&scene::parse(SCENE, SCENE_FILE)?)?;
     proppant::correlations::terminal_velocity(
         &sphere,
         proppant::correlations::SingleSphereDrag::DallaValle,
     )
 }
 
-/// One case of the matrix: coupling model, drag law, void-fraction scheme.
+/// One case of the matrix: coupling model, drag law, void-fraction scheme and the fluid
+/// sampling of the drag (`velocity_sampling` of the scene).
 #[derive(Debug, Clone, Copy)]
-struct Case {
-    model: CouplingModel,
-    drag: SuspensionDragLaw,
-    scheme: VoidFractionScheme,
-    /// Divided scheme only: sample the drag's fluid velocity and void fraction with the
-    /// kernel's own 29-point weights, as CFDEM does (`-uncorrected`, reported only),
-    /// instead of the filtered [`VelocitySampling::smoothed`].
-    uncorrected: bool,
+pub struct Case {
+    pub model: CouplingModel,
+    pub drag: SuspensionDragLaw,
+    pub scheme: VoidFractionScheme,
+    /// `Kernel` (the library default: the scheme's own weights) or `Smoothed` (the Gaussian
+    /// of width 3 d, named `-smoothed-sampling`).
+    pub sampling: VelocitySampling,
 }
 
 impl Case {
@@ -156,108 +187,118 @@ impl Case {
             model,
             drag,
             scheme,
-            uncorrected: false,
+            sampling: VelocitySampling::Kernel,
         }
     }
 
-    fn label(&self) -> String {
+    fn smoothed_sampling(self) -> Self {
+        Self {
+            sampling: VelocitySampling::Smoothed,
+            ..self
+        }
+    }
+
+    /// `<model>-<drag>-<scheme>`, plus `-smoothed-sampling` for that option.
+    pub fn label(&self) -> String {
+        let model = match self.model {
+            CouplingModel::A => "model-a",
+            CouplingModel::B => "model-b",
+        };
         format!(
-            "{}-{}-{}{}",
-            self.model.label(),
+            "{model}-{}-{}{}",
             self.drag.label(),
             self.scheme.label(),
-            if self.uncorrected { "-uncorrected" } else { "" }
+            match self.sampling {
+                VelocitySampling::Kernel => "",
+                VelocitySampling::Smoothed => "-smoothed-sampling",
+            }
         )
     }
 
-    /// The divided scheme's drag samples the filtered fluid (see [`VelocitySampling::Smoothed`])
-    /// unless `uncorrected`; the centre and smoothed schemes use their own kernel.
-    fn velocity_sampling(&self) -> VelocitySampling {
-        match self.scheme {
-            VoidFractionScheme::Divided if !self.uncorrected => VelocitySampling::smoothed(),
-            _ => VelocitySampling::Kernel,
-        }
-    }
-
-    /// The issue's bar for this case at `x_over_d` (percent), or None (reported only).
+    /// The bar for this case at `x_over_d` (percent), or None (a diagnostic row).
     fn tolerance_pct(&self, x_over_d: f64) -> Option<f64> {
-        if self.drag != SuspensionDragLaw::DiFelice || self.uncorrected {
-            return None;
-        }
-        match self.scheme {
-            VoidFractionScheme::Centre => None,
-            VoidFractionScheme::Divided if x_over_d > 1.5 => Some(DIFELICE_TOLERANCE_PCT),
-            VoidFractionScheme::Smoothed { .. } if x_over_d > 1.5 => Some(DIFELICE_TOLERANCE_PCT),
-            VoidFractionScheme::Smoothed { .. } => Some(FINE_TOLERANCE_PCT),
-            VoidFractionScheme::Divided => None,
+        let coarse = x_over_d > 1.5;
+        let model_a = self.model == CouplingModel::A;
+        match (self.drag, self.scheme, self.sampling) {
+            // the seed's scheme against the seed's own errors (x/d = 3.2; Fig 4.1 calls 1.67-6.66
+            // as accurate); x/d = 1.0 is the mesh the seed reports to overestimate and oscillate
+            (
+                SuspensionDragLaw::DiFelice,
+                VoidFractionScheme::Divided,
+                VelocitySampling::Kernel,
+            ) if coarse => Some(if model_a {
+                SEED_DIFELICE_A_PCT
+            } else {
+                SEED_DIFELICE_B_PCT
+            }),
+            // the project's schemes: 1 % (issue 17), the smoothed scheme 3 % at x/d = 1.0
+            (
+                SuspensionDragLaw::DiFelice,
+                VoidFractionScheme::Divided,
+                VelocitySampling::Smoothed,
+            ) if coarse => Some(DIFELICE_TOLERANCE_PCT),
+            (SuspensionDragLaw::DiFelice, VoidFractionScheme::Smoothed { .. }, _) if coarse => {
+                Some(DIFELICE_TOLERANCE_PCT)
+            }
+            (SuspensionDragLaw::DiFelice, VoidFractionScheme::Smoothed { .. }, _) => {
+                Some(FINE_TOLERANCE_PCT)
+            }
+            // Koch-Hill with the divided void fraction: the seed's own Koch-Hill errors
+            (SuspensionDragLaw::KochHill, VoidFractionScheme::Divided, _) if coarse => {
+                Some(if model_a {
+                    SEED_KOCHHILL_A_PCT
+                } else {
+                    SEED_KOCHHILL_B_PCT
+                })
+            }
+            _ => None,
         }
     }
 }
 
-const MODELS: [CouplingModel; 2] = [CouplingModel::ModelA, CouplingModel::ModelB];
+const MODELS: [CouplingModel; 2] = [CouplingModel::A, CouplingModel::B];
 
 /// The cases run at `x_over_d` in `tier`.
 fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
-    let schemes = [
-        VoidFractionScheme::Centre,
-        VoidFractionScheme::Divided,
-        VoidFractionScheme::smoothed(),
-    ];
+    let divided = VoidFractionScheme::Divided;
+    let smoothed = VoidFractionScheme::smoothed();
     let mut out = Vec::new();
     match tier {
         Tier::Full => {
             for model in MODELS {
                 for drag in [SuspensionDragLaw::DiFelice, SuspensionDragLaw::KochHill] {
-                    for scheme in schemes {
-                        out.push(Case::new(model, drag, scheme));
-                    }
+                    out.push(Case::new(model, drag, VoidFractionScheme::Centre));
+                    out.push(Case::new(model, drag, divided));
+                    out.push(Case::new(model, drag, divided).smoothed_sampling());
+                    out.push(Case::new(model, drag, smoothed));
                 }
-                // the divided scheme as CFDEM samples it, for comparison
-                out.push(Case {
-                    uncorrected: true,
-                    ..Case::new(
-                        model,
-                        SuspensionDragLaw::DiFelice,
-                        VoidFractionScheme::Divided,
-                    )
-                });
             }
         }
         Tier::Quick => {
             let fine = x_over_d < 1.5;
+            let difelice = SuspensionDragLaw::DiFelice;
             for model in MODELS {
-                // the gated cases: Di Felice, smoothed everywhere, divided from 1.67 up
-                let gated: &[VoidFractionScheme] = if fine { &schemes[2..] } else { &schemes[1..] };
-                for &scheme in gated {
-                    out.push(Case::new(model, SuspensionDragLaw::DiFelice, scheme));
+                // the gated cases: Di Felice, the smoothed scheme everywhere, the divided
+                // scheme (default and smoothed sampling) from 1.67 up
+                if !fine {
+                    out.push(Case::new(model, difelice, divided));
+                    out.push(Case::new(model, difelice, divided).smoothed_sampling());
                 }
+                out.push(Case::new(model, difelice, smoothed));
             }
-            // reported for context: centre at x/d = 1 (the seed's oscillation), the
-            // uncorrected divided scheme (Model A only, to keep the tier's cost) and
-            // Koch-Hill at the seed's mesh ratio
             if fine {
+                // the seed's oscillation at x/d = 1 (a diagnostic)
                 out.push(Case::new(
-                    CouplingModel::ModelA,
-                    SuspensionDragLaw::DiFelice,
+                    CouplingModel::A,
+                    difelice,
                     VoidFractionScheme::Centre,
                 ));
-            } else {
-                out.push(Case {
-                    uncorrected: true,
-                    ..Case::new(
-                        CouplingModel::ModelA,
-                        SuspensionDragLaw::DiFelice,
-                        VoidFractionScheme::Divided,
-                    )
-                });
             }
             if (x_over_d - 3.33).abs() < 1e-9 {
                 for model in MODELS {
-                    out.push(Case::new(
-                        model,
-                        SuspensionDragLaw::KochHill,
-                        VoidFractionScheme::Divided,
-                    ));
+                    let kh = Case::new(model, SuspensionDragLaw::KochHill, divided);
+                    out.push(kh);
+                    out.push(kh.smoothed_sampling());
                 }
             }
         }
@@ -293,8 +334,7 @@ impl Benchmark for TerminalVelocity {
     }
     fn resolutions(&self, tier: Tier) -> Vec<Resolution> {
         let ratios: &[(&str, f64)] = match tier {
-            Tier::Quick => &[("1.0", 1.0), ("1.67", 1.67), ("3.33", 3.33), ("6.66", 6.66)],
-            Tier::Full => &[
+            Tier::Quick | Tier::Full => &[
                 ("1.0", 1.0),
                 ("1.67", 1.67),
                 ("2.5", 2.5),
@@ -305,7 +345,7 @@ impl Benchmark for TerminalVelocity {
         };
         ratios
             .iter()
-            .map(|(label, r)| Resolution::new(format!("x/d={label}"), r * scene::PARTICLE_DIAMETER))
+            .map(|(label, r)| Resolution::new(format!("x/d={label}"), r * PARTICLE_DIAMETER))
             .collect()
     }
     fn run(
@@ -314,7 +354,7 @@ impl Benchmark for TerminalVelocity {
         resolution: &Resolution,
         progress: &dyn Progress,
     ) -> Result<RunOutput> {
-        let x_over_d = resolution.size / scene::PARTICLE_DIAMETER;
+        let x_over_d = resolution.size / PARTICLE_DIAMETER;
         let controls = match tier {
             Tier::Quick => SettlingControls::quick(),
             Tier::Full => SettlingControls::full(),
@@ -327,53 +367,60 @@ impl Benchmark for TerminalVelocity {
             "time [s]",
             "settling speed [m/s]",
         );
-        let mut stages = proppant::coupling::unresolved::StageTimes::default();
         for case in cases(tier, x_over_d) {
             let label = case.label();
             let started = std::time::Instant::now();
-            let physics = CouplingSettings {
-                model: case.model,
-                drag: case.drag,
-                scheme: case.scheme,
-                velocity_sampling: case.velocity_sampling(),
-                ..CouplingSettings::seed_default()
-            };
-            let run = settle(x_over_d, physics, controls, progress, &label)?;
+            let s = settling_scene(x_over_d, &case, controls)?;
+            let run = settle(&s, controls.stop_height, progress, &label)?;
             let wall = started.elapsed().as_secs_f64();
-            let _ = &mut stages;
-            let tol = case.tolerance_pct(x_over_d);
-            let row = match tol {
+            let row = match case.tolerance_pct(x_over_d) {
                 Some(t) => {
                     Measurement::relative(&label, "terminal-velocity", run.mean_speed, v_t, t)
                 }
-                None => Measurement::reported(&label, "terminal-velocity", run.mean_speed, v_t),
+                None => Measurement::reported(
+                    &label,
+                    "diagnostic: terminal-velocity",
+                    run.mean_speed,
+                    v_t,
+                ),
             };
             out.measurements.push(row.with_wall_s(wall));
             // stability: gated for the smoothed scheme at x/d = 1.0 (the seed's oscillating mesh)
             let stability_gated = x_over_d < 1.5
                 && case.drag == SuspensionDragLaw::DiFelice
                 && matches!(case.scheme, VoidFractionScheme::Smoothed { .. });
-            let std_tol = if stability_gated {
-                STABILITY_TOLERANCE_PCT / 100.0
-            } else {
-                f64::INFINITY
-            };
             out.measurements.push(
-                Measurement::absolute(&label, "relative-std-abs", run.relative_std, 0.0, std_tol)
-                    .with_wall_s(wall),
+                if stability_gated {
+                    Measurement::absolute(
+                        &label,
+                        "relative-std-abs",
+                        run.relative_std,
+                        0.0,
+                        STABILITY_TOLERANCE_PCT / 100.0,
+                    )
+                } else {
+                    Measurement::absolute(
+                        &label,
+                        "diagnostic: relative-std-abs",
+                        run.relative_std,
+                        0.0,
+                        f64::INFINITY,
+                    )
+                }
+                .with_wall_s(wall),
             );
             // diagnosis of the error: the self-induced velocity (the undisturbed fluid is at rest)
             out.measurements.push(
                 Measurement::absolute(
                     &label,
-                    "self-induced-velocity-ratio-abs",
+                    "diagnostic: self-induced-velocity-ratio-abs",
                     run.self_induced_ratio,
                     0.0,
                     f64::INFINITY,
                 )
                 .with_wall_s(wall),
             );
-            if case.model == CouplingModel::ModelA || tier == Tier::Quick {
+            if case.model == CouplingModel::A || tier == Tier::Quick {
                 let stride = (run.time.len() / 200).max(1);
                 let pts = run
                     .time
@@ -406,7 +453,7 @@ impl Benchmark for TerminalVelocity {
         );
         let mut labels: Vec<&str> = rows
             .iter()
-            .filter(|r| r.metric == "terminal-velocity")
+            .filter(|r| r.metric.ends_with("terminal-velocity"))
             .map(|r| r.case.as_str())
             .collect();
         labels.sort();
@@ -414,7 +461,7 @@ impl Benchmark for TerminalVelocity {
         for label in labels {
             let pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| r.metric == "terminal-velocity" && r.case == label)
+                .filter(|r| r.metric.ends_with("terminal-velocity") && r.case == label)
                 .filter_map(|r| {
                     let x: f64 = r.resolution.trim_start_matches("x/d=").parse().ok()?;
                     Some((x, 100.0 * (r.value - r.reference) / r.reference))
@@ -433,11 +480,11 @@ const NOTE: &str = "Divided scheme and the self-induced velocity. The 29 satelli
     diffusion time h^2/nu = 0.23-3.7 s) and drops at each z face (a sawtooth). Where the track \
     sits explains the non-monotone errors: the box centre lies on a cell face at x/d = 1.67 \
     (10 cells) and 5.0 (4 cells), so the force is shared by 2 x 2 columns, and at a cell \
-    centre at 2.5 (7), 3.33 (5) and 6.66 (3), one column. Uncorrected (`-uncorrected`, \
-    Model A): self-induced ratio 0.10 / 0.14 / 0.078 / 0.008 / 0.016 and error 5.6 / 10.4 / \
+    centre at 2.5 (7), 3.33 (5) and 6.66 (3), one column. The seed's scheme (rows `-divided`, \
+    the library's default kernel sampling; Model A): self-induced ratio 0.10 / 0.14 / 0.078 / 0.008 / 0.016 and error 5.6 / 10.4 / \
     6.2 / 0.5 / 1.3 % at x/d = 1.67 / 2.5 / 3.33 / 5.0 / 6.66 (2.5 and 5.0 measured with the \
-    quick controls outside the tier). The gated divided rows use the filtered sampling of \
-    `VelocitySampling::Smoothed` (drag velocity and alpha_f from a Gaussian of sigma = 3 d; \
+    quick controls outside the tier). The `-divided-smoothed-sampling` rows use the filtered \
+    sampling of `VelocitySampling::Smoothed` (scene: velocity_sampling = smoothed) (drag velocity and alpha_f from a Gaussian of sigma = 3 d; \
     the force still goes back with the 29-point weights; Balachandar, Liu & Lakhote 2019): \
     ratio ~0.012 at 1.67-3.33 and 0.008 at 6.66, errors 0.4-0.95 % (2.5: 0.5 % A, 1.05 % B; \
     5.0: 0.4 %). Filtering the velocity alone is not enough: the particle's own volume in \
@@ -449,5 +496,5 @@ const NOTE: &str = "Divided scheme and the self-induced velocity. The 29 satelli
     drag by 1 - 0.75 d/h) predict 22 % at 3.33 against the measured 7.8 % (the particle \
     leaves a cell long before its disturbance is steady), and an unsteady regularised- \
     Stokeslet estimate (Balachandar et al. 2019 / Evrard et al. 2024) is off by up to a \
-    factor 2.7. With the filtered sampling Koch-Hill is 21 % fast (14 % uncorrected, where \
-    the particle's own alpha_f raised its drag).";
+    factor 2.7. With the smoothed sampling Koch-Hill is 21 % fast (14 % with the default \
+    sampling, where the particle's own alpha_f raised its drag).";
