@@ -24,7 +24,10 @@ fn column(header: &str, name: &str) -> usize {
 fn terminal_velocity_scene_via_proppant_run_gives_the_vv_value() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scene = root.join("validation/benchmarks/terminal_velocity/scene.toml");
-    let out = std::env::temp_dir().join(format!("proppant-benchmark-scene-run-{}", std::process::id()));
+    let out = std::env::temp_dir().join(format!(
+        "proppant-benchmark-scene-run-{}",
+        std::process::id()
+    ));
     let run = Command::new(env!("CARGO_BIN_EXE_proppant"))
         .arg("run")
         .arg(&scene)

@@ -9,7 +9,7 @@ use crate::coupling::unresolved::{
 };
 use crate::dem::DemSystem;
 use crate::fluid::{FluidSolver, VolumeAveraging};
-use crate::scene::schema::{self, Coupling, Scene};
+use crate::scene::schema::{self, Coupling, Scene, TimeStep};
 use crate::{Error, Result};
 
 /// The unresolved coupling settings a scene asks for (None unless `coupling.type = "unresolved"`).
@@ -50,6 +50,9 @@ pub(super) fn physics(
     restored: bool,
 ) -> Result<Physics> {
     let gravity = scene.gravity;
+    // an auto DEM step of a coupled run is fixed through each CFD step, with headroom
+    // (`DemSystem::refit_time_step_for_coupling`)
+    let auto_dem_dt = matches!(scene.time.dem_dt, TimeStep::Auto(_));
     match (dem, fluid, &scene.coupling) {
         (Some(dem), None, _) => Ok(Physics::Particles(dem)),
         (None, Some(mut fluid), _) => {
@@ -59,7 +62,11 @@ pub(super) fn physics(
         (Some(dem), Some(fluid), Coupling::Unresolved { .. }) => {
             let settings = unresolved_settings(scene).expect("matched an unresolved coupling");
             Ok(Physics::Unresolved(unresolved(
-                fluid, dem, settings, restored,
+                fluid,
+                dem,
+                settings,
+                restored,
+                auto_dem_dt,
             )?))
         }
         (
@@ -74,7 +81,12 @@ pub(super) fn physics(
             ib.gravity = gravity;
             ib.forcing = forcing;
             Ok(Physics::Resolved(ResolvedRun::new(
-                fluid, dem, ib, interval, restored,
+                fluid,
+                dem,
+                ib,
+                interval,
+                restored,
+                auto_dem_dt,
             )?))
         }
         (Some(_), Some(_), Coupling::None) => Err(Error::Fault(
@@ -97,6 +109,7 @@ fn unresolved(
     mut dem: DemSystem,
     settings: CouplingSettings,
     restored: bool,
+    auto_dem_dt: bool,
 ) -> Result<CoupledSimulation> {
     if restored {
         fluid.volume_averaging = match settings.model {
@@ -113,5 +126,8 @@ fn unresolved(
     }
     dem.check_time_step()?;
     dem.fix_time_step();
+    if auto_dem_dt {
+        dem.refit_time_step_for_coupling()?;
+    }
     CoupledSimulation::new(fluid, dem, settings)
 }

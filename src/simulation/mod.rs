@@ -239,6 +239,9 @@ impl Simulation {
     /// Advance by one step: a DEM step, a CFD step for a fluid-only scene, or one coupled
     /// step (a CFD step and its `interval` DEM sub-steps).
     pub fn step(&mut self) -> Result<()> {
+        // a coupled scene's auto DEM step is re-fixed before each CFD step (the guard's
+        // limit with headroom), constant within it
+        let auto_dem_dt = matches!(self.scene.time.dem_dt, TimeStep::Auto(_));
         let fluid_dt = match &self.physics {
             Physics::Fluid(f) => Some(self.fluid_dt(f)),
             _ => None,
@@ -259,8 +262,18 @@ impl Simulation {
                 self.fluid_seconds += t0.elapsed().as_secs_f64();
                 result
             }
-            Physics::Unresolved(c) => c.step(),
-            Physics::Resolved(r) => r.step(),
+            Physics::Unresolved(c) => {
+                if auto_dem_dt {
+                    c.dem.refit_time_step_for_coupling()?;
+                }
+                c.step()
+            }
+            Physics::Resolved(r) => {
+                if auto_dem_dt {
+                    r.dem_mut().refit_time_step_for_coupling()?;
+                }
+                r.step()
+            }
         }
     }
 

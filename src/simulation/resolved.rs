@@ -26,19 +26,23 @@ pub struct ResolvedRun {
 
 impl ResolvedRun {
     /// Couple `fluid` and `dem` through `ib` with `interval` DEM steps per CFD step. The DEM
-    /// step is fixed here: by the time-step guard for a new run, at the checkpoint's value
-    /// when `restored`.
+    /// step is fixed here: by the time-step guard for a new run (with the coupled runs'
+    /// headroom when the scene's step is auto), at the checkpoint's value when `restored`.
     pub(super) fn new(
         fluid: FluidSolver,
         mut dem: DemSystem,
         ib: IbCoupling,
         interval: usize,
         restored: bool,
+        auto_dem_dt: bool,
     ) -> Result<Self> {
         if !restored {
             dem.check_time_step()?;
         }
         dem.fix_time_step();
+        if auto_dem_dt && !restored {
+            dem.refit_time_step_for_coupling()?;
+        }
         Ok(Self {
             fluid,
             dem,

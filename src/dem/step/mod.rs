@@ -12,7 +12,7 @@ mod insertion;
 mod integrate;
 mod neighbours;
 mod pair_forces;
-mod time_step;
+pub(crate) mod time_step;
 mod wall_forces;
 
 use super::state::{DemSystem, DriftFlags};

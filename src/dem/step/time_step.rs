@@ -9,9 +9,21 @@ use crate::dem::timestep::{rayleigh_time, TimeStepLimits};
 use crate::dem::vec3::dot;
 use crate::{Error, Result};
 
+/// How much faster than now the particles may move within one CFD step of a coupled run
+/// with an auto DEM step before the guard refuses that step: 1.5 costs 8 % of the Hertz
+/// step (T_Hertz ~ v^(-1/5), seed eq 3.6: 1.5^(-1/5) = 0.92) and covers the contact
+/// rebounds and settling transients of the chapter-4 scenes.
+pub const COUPLED_SPEED_HEADROOM: f64 = 1.5;
+
 impl DemSystem {
     /// The Rayleigh and Hertz time scales of the current state and the largest allowed dt.
     pub fn time_step_limits(&self) -> TimeStepLimits {
+        self.time_step_limits_with_headroom(1.0)
+    }
+
+    /// As [`Self::time_step_limits`], with every particle and wall speed taken
+    /// `speed_headroom` times higher in the impact speed (2 max |v|) of the Hertz limit.
+    fn time_step_limits_with_headroom(&self, speed_headroom: f64) -> TimeStepLimits {
         // particles present, plus the smallest particle each insertion region will add
         let extended;
         let p = if self.factories.is_empty() {
@@ -44,7 +56,10 @@ impl DemSystem {
         for w in &self.walls {
             v_max2 = v_max2.max(dot(w.velocity, w.velocity));
         }
-        let impact_speed = self.params.impact_speed.max(2.0 * v_max2.sqrt());
+        let impact_speed = self
+            .params
+            .impact_speed
+            .max(2.0 * speed_headroom * v_max2.sqrt());
         // the contact law's duration of a binary impact (T_Hertz for Hertz-Mindlin, infinite
         // when nothing moves; the damped half-period for the linear spring-dashpot); the
         // smallest comes from the smallest particle of each material
@@ -81,6 +96,24 @@ impl DemSystem {
             impact_speed,
             max_dt,
         }
+    }
+
+    /// The auto step of a coupled run, which must hold through one CFD step (its `interval`
+    /// DEM steps sum to the CFD step, seed Figure 3.1): fix the step at the guard's limit
+    /// for the present state with the speeds taken [`COUPLED_SPEED_HEADROOM`] times higher,
+    /// so the guard's checks inside the next CFD step, which see the speeds grow, accept it.
+    /// The driver calls this before every coupled step of a scene with `dem_dt = "auto"`.
+    pub fn refit_time_step_for_coupling(&mut self) -> Result<()> {
+        let limits = self.time_step_limits_with_headroom(COUPLED_SPEED_HEADROOM);
+        if !(limits.max_dt.is_finite() && limits.max_dt > 0.0) {
+            return Err(Error::invalid(
+                "dem.time_step = auto (coupled run)",
+                format!("{:e} s", limits.max_dt),
+                "a finite step: at least one particle to derive the Rayleigh time from",
+            ));
+        }
+        self.params.time_step = TimeStep::Fixed(limits.max_dt);
+        Ok(())
     }
 
     /// Apply the guard: record the limits (in auto mode they set [`DemSystem::dt`]); in
