@@ -86,7 +86,9 @@ pub fn run_benchmark(bench: &dyn Benchmark, tier: Tier) -> BenchmarkResult {
             remaining
         );
         let t0 = Instant::now();
-        let outcome = bench.run(tier, res, &progress);
+        // run inside the thread pool: the solvers' parallel stages then start from a pool
+        // thread instead of handing every step to the pool and back (a thread switch per step)
+        let outcome = rayon::scope(|_| bench.run(tier, res, &progress));
         let wall_s = t0.elapsed().as_secs_f64();
         result
             .resolutions

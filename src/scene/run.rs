@@ -245,7 +245,7 @@ fn read_pvd(path: &Path) -> Vec<(f64, String)> {
 pub fn run_scene(
     scene_path: &Path,
     options: &RunOptions,
-    progress: &mut dyn FnMut(&Progress),
+    progress: &mut (dyn FnMut(&Progress) + Send),
 ) -> Result<RunSummary> {
     let scene = Scene::load(scene_path)?;
     let mut sim = match &options.restart {
@@ -278,29 +278,36 @@ pub fn run_scene(
     let started = Instant::now();
     let first = (sim.steps(), sim.time());
     let mut last_report = started;
-    let mut step_seconds = 0.0;
-    // step until the end time is reached (to a millionth of a step of round-off)
-    while sim.time() < end - 1e-6 * sim.dt() {
-        let before = sim.steps();
-        let step_start = Instant::now();
-        sim.step()?;
-        step_seconds += step_start.elapsed().as_secs_f64();
-        let steps = sim.steps();
-        // a coupled step advances `interval` DEM steps: act when a multiple was crossed
-        let crossed = |n: u64| n > 0 && steps / n > before / n;
-        if crossed(every) {
-            outputs.write(&sim)?;
+    // The loop runs inside the thread pool, so the solvers' parallel stages start from a
+    // pool thread: stepping from outside it hands every step to the pool and back (a thread
+    // switch, about 40 us, per DEM step).
+    let stepped: Result<f64> = rayon::scope(|_| {
+        let mut step_seconds = 0.0;
+        // step until the end time is reached (to a millionth of a step of round-off)
+        while sim.time() < end - 1e-6 * sim.dt() {
+            let before = sim.steps();
+            let step_start = Instant::now();
+            sim.step()?;
+            step_seconds += step_start.elapsed().as_secs_f64();
+            let steps = sim.steps();
+            // a coupled step advances `interval` DEM steps: act when a multiple was crossed
+            let crossed = |n: u64| n > 0 && steps / n > before / n;
+            if crossed(every) {
+                outputs.write(&sim)?;
+            }
+            if checkpoint_every > 0 && crossed(checkpoint_every) {
+                let path = options.out.join(format!("checkpoint_{steps:09}.bin"));
+                checkpoint::write_file(&path, &sim.checkpoint()?)?;
+            }
+            let now = Instant::now();
+            if now.duration_since(last_report).as_secs_f64() >= 0.2 {
+                last_report = now;
+                progress(&progress_of(&sim, end, started, first));
+            }
         }
-        if checkpoint_every > 0 && crossed(checkpoint_every) {
-            let path = options.out.join(format!("checkpoint_{steps:09}.bin"));
-            checkpoint::write_file(&path, &sim.checkpoint()?)?;
-        }
-        let now = Instant::now();
-        if now.duration_since(last_report).as_secs_f64() >= 0.2 {
-            last_report = now;
-            progress(&progress_of(&sim, end, started, first));
-        }
-    }
+        Ok(step_seconds)
+    });
+    let step_seconds = stepped?;
     if outputs.last_step != Some(sim.steps()) {
         outputs.write(&sim)?;
     }

@@ -277,12 +277,16 @@ impl Simulation {
         }
     }
 
-    /// Advance by `n` steps.
+    /// Advance by `n` steps, from inside the thread pool (stepping from outside it hands
+    /// every step to the pool and back: a thread switch per step). A caller that steps
+    /// one at a time in its own loop does best to run that loop in `rayon::scope` too.
     pub fn run_steps(&mut self, n: u64) -> Result<()> {
-        for _ in 0..n {
-            self.step()?;
-        }
-        Ok(())
+        rayon::scope(|_| {
+            for _ in 0..n {
+                self.step()?;
+            }
+            Ok(())
+        })
     }
 
     /// Wall seconds spent in each stage of the step since the start (or the restart),
