@@ -137,6 +137,7 @@ pub fn contact_model(scene: &Scene) -> dem::ContactModel {
             contact_model: super::schema::ContactModelName::LinearSpringDashpot,
             normal_stiffness,
             tangential_stiffness,
+            ..
         }) => {
             let kn = normal_stiffness.unwrap_or(f64::NAN); // required by validation
             dem::ContactModel::LinearSpringDashpot {
@@ -164,6 +165,11 @@ pub fn dem_parameters(scene: &Scene) -> DemParameters {
             TimeStep::Auto(_) => dem::TimeStep::Auto,
         })
         .with_rayleigh_fraction(scene.time.rayleigh_fraction)
+        .with_hertz_fraction(scene.time.hertz_fraction)
+        .with_damping_velocity(match scene.dem.map(|d| d.damping_velocity) {
+            Some(super::schema::DampingVelocityName::HalfStep) => dem::DampingVelocity::HalfStep,
+            _ => dem::DampingVelocity::Predicted,
+        })
         .with_impact_speed(characteristic_impact_speed(scene))
 }
 

@@ -19,6 +19,9 @@ fn default_cfl() -> f64 {
 fn default_rayleigh_fraction() -> f64 {
     0.2
 }
+fn default_hertz_fraction() -> f64 {
+    crate::dem::DemParameters::default().hertz_fraction()
+}
 fn default_interval() -> usize {
     100
 }
@@ -326,6 +329,25 @@ pub struct Dem {
     pub normal_stiffness: Option<f64>,
     /// Linear spring-dashpot only: tangential stiffness k_t [N/m], > 0; default 2/7 k_n.
     pub tangential_stiffness: Option<f64>,
+    /// Which velocity the contact damping sees: "predicted" (the default) or "half-step"
+    /// (LIGGGHTS 3.8's own scheme, `crate::dem::DampingVelocity`).
+    #[serde(default, skip_serializing_if = "DampingVelocityName::is_default")]
+    pub damping_velocity: DampingVelocityName,
+}
+
+/// The damping-velocity schemes a scene can name (`crate::dem::DampingVelocity`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DampingVelocityName {
+    #[default]
+    Predicted,
+    HalfStep,
+}
+
+impl DampingVelocityName {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// The contact laws a scene can name (`crate::dem::ContactModel`).
@@ -375,6 +397,10 @@ pub struct Time {
     /// Largest DEM dt as a fraction of the Rayleigh time (eq 3.6), in (0, 1].
     #[serde(default = "default_rayleigh_fraction")]
     pub rayleigh_fraction: f64,
+    /// Largest DEM dt as a fraction of the contact law's impact duration (Hertz: eq 3.5),
+    /// in (0, 1]; default 0.02 (`crate::dem::DemParameters`).
+    #[serde(default = "default_hertz_fraction")]
+    pub hertz_fraction: f64,
 }
 
 /// What to write, and how often.

@@ -457,6 +457,9 @@ fn validate_time_and_output(c: &Checker, scene: &Scene) -> Result<()> {
     if !(t.rayleigh_fraction > 0.0 && t.rayleigh_fraction <= 1.0) {
         return Err(c.err("time.rayleigh_fraction", t.rayleigh_fraction, "(0, 1]"));
     }
+    if !(t.hertz_fraction > 0.0 && t.hertz_fraction <= 1.0) {
+        return Err(c.err("time.hertz_fraction", t.hertz_fraction, "(0, 1]"));
+    }
     if scene.output.every == 0 {
         return Err(c.err("output.every", 0, "an integer >= 1"));
     }

@@ -8,10 +8,11 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::dem::{
-    ContactModel, DampingVelocity, DemParameters, DemSystem, Domain, Interaction, Material,
-    MaterialTable, ParticleInit, PlaneWall, TimeStep, Wall, WallShape,
+use proppant::dem::{ContactModel, DampingVelocity};
+use proppant::scene::schema::{
+    ContactModelName, DampingVelocityName, Dem, TimeStep as SceneTimeStep,
 };
+use proppant::scene::{Scene, Simulation};
 use proppant::Result;
 
 /// Sphere of the issue: d = 0.5 mm, rho = 2600 kg/m^3, E = 5e6 Pa, nu = 0.3.
@@ -59,9 +60,95 @@ pub fn analytic_hertz_duration(partner: Partner, impact_speed: f64) -> f64 {
     proppant::dem::hertz_time(m_eff, r_eff, y, impact_speed)
 }
 
+/// The base scene of a wall impact (a sphere and a plane), `wall.toml` beside this file.
+pub const WALL_SCENE: &str = include_str!("wall.toml");
+/// The base scene of a particle-particle impact (two spheres), `pair.toml` beside this file.
+pub const PAIR_SCENE: &str = include_str!("pair.toml");
+
+/// The path a scene of this benchmark is named by in errors.
+fn scene_path(partner: Partner) -> std::path::PathBuf {
+    crate::repository_root()
+        .join("validation/benchmarks/dem_contact")
+        .join(match partner {
+            Partner::Wall => "wall.toml",
+            Partner::Particle => "pair.toml",
+        })
+}
+
+/// The scene of one impact: the base scene of `partner` with restitution `e`, friction `mu`,
+/// the sphere(s) `gap` apart moving at relative normal speed `normal_speed` and tangential
+/// speed `tangential_speed`, the contact law `model`, the damping scheme `damping` and
+/// the time step `dt` (None = the automatic step; Some = fixed, with the guard's fractions
+/// at 1: the dt study goes beyond the guard on purpose). Validated again after the changes.
+#[allow(clippy::too_many_arguments)]
+pub fn impact_scene(
+    partner: Partner,
+    e: f64,
+    mu: f64,
+    normal_speed: f64,
+    tangential_speed: f64,
+    gap: f64,
+    dt: Option<f64>,
+    model: ContactModel,
+    damping: DampingVelocity,
+) -> Result<Scene> {
+    let path = scene_path(partner);
+    let file = path.display().to_string();
+    let mut scene = Scene::from_toml_str(
+        match partner {
+            Partner::Wall => WALL_SCENE,
+            Partner::Particle => PAIR_SCENE,
+        },
+        &file,
+    )?;
+    scene.materials[0].restitution = e;
+    scene.materials[0].friction = mu;
+    match partner {
+        Partner::Wall => {
+            scene.particles[0].positions = vec![[0.0, 0.0, RADIUS + gap]];
+            scene.particles[0].velocity = [tangential_speed, 0.0, -normal_speed];
+        }
+        Partner::Particle => {
+            let z = RADIUS + 0.5 * gap;
+            scene.particles[0].positions = vec![[0.0, 0.0, z]];
+            scene.particles[0].velocity = [0.5 * tangential_speed, 0.0, -0.5 * normal_speed];
+            scene.particles[1].positions = vec![[0.0, 0.0, -z]];
+            scene.particles[1].velocity = [-0.5 * tangential_speed, 0.0, 0.5 * normal_speed];
+        }
+    }
+    let (contact_model, normal_stiffness, tangential_stiffness) = match model {
+        ContactModel::HertzMindlin => (ContactModelName::HertzMindlin, None, None),
+        ContactModel::LinearSpringDashpot {
+            normal_stiffness,
+            tangential_stiffness,
+        } => (
+            ContactModelName::LinearSpringDashpot,
+            Some(normal_stiffness),
+            Some(tangential_stiffness),
+        ),
+    };
+    scene.dem = Some(Dem {
+        contact_model,
+        normal_stiffness,
+        tangential_stiffness,
+        damping_velocity: match damping {
+            DampingVelocity::Predicted => DampingVelocityName::Predicted,
+            DampingVelocity::HalfStep => DampingVelocityName::HalfStep,
+        },
+    });
+    if let Some(dt) = dt {
+        scene.time.dem_dt = SceneTimeStep::Fixed(dt);
+        scene.time.rayleigh_fraction = 1.0;
+        scene.time.hertz_fraction = 1.0;
+    }
+    proppant::scene::validate::validate(&scene, &file)?;
+    Ok(scene)
+}
+
 /// One impact: normal speed `normal_speed` (relative), tangential speed `tangential_speed`
 /// (of the sphere, wall case), restitution `e`, friction `mu`, at time step `dt`
-/// (None = the automatic step with `impact_speed` = normal speed).
+/// (None = the automatic step of the scene's guard), run through `scene::build` and the
+/// `Simulation` driver as `proppant run` does.
 #[allow(clippy::too_many_arguments)]
 pub fn single_impact(
     partner: Partner,
@@ -73,81 +160,44 @@ pub fn single_impact(
     model: ContactModel,
     damping: DampingVelocity,
 ) -> Result<(ImpactResult, f64)> {
-    let material = Material::new(DENSITY, YOUNGS_MODULUS, POISSON_RATIO)?;
-    let table = MaterialTable::single(material, Interaction::new(e, mu, 0.0)?);
-    let domain = Domain::open([-0.01; 3], [0.01; 3])?;
-    let params = DemParameters::default()
-        .with_gravity([0.0; 3])
-        .with_contact_model(model)
-        .with_damping_velocity(damping)
-        .with_time_step(match dt {
-            Some(dt) => TimeStep::Fixed(dt),
-            None => TimeStep::Auto,
-        })
-        .with_impact_speed(0.0)
-        // a given dt is a deliberate study of the error against dt, beyond the guard
-        .with_rayleigh_fraction(if dt.is_some() { 1.0 } else { 0.2 })
-        .with_hertz_fraction(if dt.is_some() {
-            1.0
-        } else {
-            DemParameters::default().hertz_fraction()
-        })
-        // an isolated impact: one guard evaluation at the start is enough
-        .with_guard_interval(u64::MAX);
-    let mut sys = DemSystem::new(table, domain, params)?;
     let estimate = analytic_hertz_duration(partner, normal_speed.max(1e-6));
     // start with a gap crossed in ~0.1 contact durations, so contact begins mid-step
     let gap = 0.1 * estimate * normal_speed;
-    match partner {
-        Partner::Wall => {
-            sys.add_wall(Wall::new(
-                WallShape::Plane(PlaneWall::new([0.0; 3], [0.0, 0.0, 1.0])?),
-                0,
-            ))?;
-            sys.add_particle(
-                ParticleInit::at([0.0, 0.0, RADIUS + gap], RADIUS, 0).with_velocity([
-                    tangential_speed,
-                    0.0,
-                    -normal_speed,
-                ]),
-            )?;
-        }
-        Partner::Particle => {
-            let z = RADIUS + 0.5 * gap;
-            sys.add_particle(ParticleInit::at([0.0, 0.0, z], RADIUS, 0).with_velocity([
-                0.5 * tangential_speed,
-                0.0,
-                -0.5 * normal_speed,
-            ]))?;
-            sys.add_particle(ParticleInit::at([0.0, 0.0, -z], RADIUS, 0).with_velocity([
-                -0.5 * tangential_speed,
-                0.0,
-                0.5 * normal_speed,
-            ]))?;
-        }
-    }
-    let gap_of = |s: &DemSystem| match partner {
-        Partner::Wall => s.particles().position[0][2] - RADIUS,
-        Partner::Particle => {
-            s.particles().position[0][2] - s.particles().position[1][2] - 2.0 * RADIUS
-        }
+    let scene = impact_scene(
+        partner,
+        e,
+        mu,
+        normal_speed,
+        tangential_speed,
+        gap,
+        dt,
+        model,
+        damping,
+    )?;
+    let mut sim = proppant::scene::build(&scene, &scene_path(partner))?;
+    let gap_of = |sim: &Simulation| -> Result<f64> {
+        let p = dem_of(sim)?.particles();
+        Ok(match partner {
+            Partner::Wall => p.position[0][2] - RADIUS,
+            Partner::Particle => p.position[0][2] - p.position[1][2] - 2.0 * RADIUS,
+        })
     };
-    let mut previous_gap = gap_of(&sys);
+    let mut previous_gap = gap_of(&sim)?;
     let mut start = None;
     let mut end = None;
     let limit_time = 0.2 * estimate + 5.0 * estimate / e.max(0.05);
     while end.is_none() {
-        sys.step()?;
-        let g = gap_of(&sys);
-        let t = sys.time();
-        let dt_now = sys.dt();
+        sim.step()?;
+        let g = gap_of(&sim)?;
+        let t = sim.time();
+        let dt_now = sim.dt();
         if start.is_none() && g < 0.0 && previous_gap >= 0.0 {
             start = Some(t - dt_now + dt_now * previous_gap / (previous_gap - g));
         } else if start.is_some() && g >= 0.0 && previous_gap < 0.0 {
             end = Some(t - dt_now + dt_now * previous_gap / (previous_gap - g));
         }
         previous_gap = g;
-        if sys.time() > limit_time {
+        if sim.time() > limit_time {
             return Err(proppant::Error::Numerical {
                 context: "single_impact".into(),
                 detail: format!("no separation within {limit_time:e} s"),
@@ -155,8 +205,8 @@ pub fn single_impact(
         }
     }
     // one more step so that no contact force acts on the recorded velocities
-    sys.step()?;
-    let p = sys.particles();
+    sim.step()?;
+    let p = dem_of(&sim)?.particles();
     let (vn, vt, spin) = match partner {
         Partner::Wall => (p.velocity[0][2], p.velocity[0][0], p.angular_velocity[0][1]),
         Partner::Particle => (
@@ -165,7 +215,10 @@ pub fn single_impact(
             p.angular_velocity[0][1],
         ),
     };
-    let duration = end.unwrap() - start.unwrap();
+    let duration = match (start, end) {
+        (Some(s), Some(e)) => e - s,
+        _ => f64::NAN,
+    };
     Ok((
         ImpactResult {
             restitution: vn / normal_speed,
@@ -174,43 +227,32 @@ pub fn single_impact(
             rebound_tangential_velocity: vt,
             rebound_spin: spin,
         },
-        sys.dt(),
+        sim.dt(),
     ))
 }
 
-/// The automatic time step the guard picks for an impact (2 max|v| as impact speed).
-pub fn auto_time_step(partner: Partner, normal_speed: f64, tangential_speed: f64) -> Result<f64> {
-    let (_, dt) = single_impact_setup_dt(partner, normal_speed, tangential_speed)?;
-    Ok(dt)
+/// The DEM system of a built impact scene.
+fn dem_of(sim: &Simulation) -> Result<&proppant::dem::DemSystem> {
+    sim.dem()
+        .ok_or_else(|| proppant::Error::Fault("a dem-contact scene has particles".into()))
 }
 
-fn single_impact_setup_dt(
-    partner: Partner,
-    normal_speed: f64,
-    tangential_speed: f64,
-) -> Result<((), f64)> {
-    let material = Material::new(DENSITY, YOUNGS_MODULUS, POISSON_RATIO)?;
-    let table = MaterialTable::single(material, Interaction::new(0.5, 0.0, 0.0)?);
-    let domain = Domain::open([-0.01; 3], [0.01; 3])?;
-    let params = DemParameters::default().with_gravity([0.0; 3]);
-    let mut sys = DemSystem::new(table, domain, params)?;
-    let v = match partner {
-        Partner::Wall => [tangential_speed, 0.0, -normal_speed],
-        Partner::Particle => [0.5 * tangential_speed, 0.0, -0.5 * normal_speed],
-    };
-    sys.add_particle(ParticleInit::at([0.0, 0.0, 0.001], RADIUS, 0).with_velocity(v))?;
-    if partner == Partner::Wall {
-        sys.add_wall(Wall::new(
-            WallShape::Plane(PlaneWall::new([0.0; 3], [0.0, 0.0, 1.0])?),
-            0,
-        ))?;
-    } else {
-        sys.add_particle(
-            ParticleInit::at([0.0, 0.0, -0.001], RADIUS, 0).with_velocity([-v[0], -v[1], -v[2]]),
-        )?;
-    }
-    sys.check_time_step()?;
-    Ok(((), sys.dt()))
+/// The automatic time step the scene's guard picks for an impact (2 max|v| as impact
+/// speed), before the first step.
+pub fn auto_time_step(partner: Partner, normal_speed: f64, tangential_speed: f64) -> Result<f64> {
+    let scene = impact_scene(
+        partner,
+        0.5,
+        0.0,
+        normal_speed,
+        tangential_speed,
+        0.5 * RADIUS,
+        None,
+        ContactModel::HertzMindlin,
+        DampingVelocity::Predicted,
+    )?;
+    let sim = proppant::scene::build(&scene, &scene_path(partner))?;
+    Ok(dem_of(&sim)?.time_step_limits().max_dt)
 }
 
 /// One LIGGGHTS 3.8 single-impact row of reference-data/dem_single_impact_liggghts.csv.
@@ -269,6 +311,16 @@ pub const RESTITUTIONS: [f64; 7] = [0.051, 0.3, 0.5, 0.6, 0.9, 0.95, 1.0];
 pub const SPEEDS: [f64; 3] = [0.01, 0.1, 1.0];
 /// Time steps of the error-against-dt study, as fractions of the contact time.
 pub const DT_DIVISORS: [f64; 3] = [20.0, 200.0, 2000.0];
+
+/// Bar on the realised restitution against the requested e, at every time step [%].
+pub const RESTITUTION_BAR_PCT: f64 = 0.1;
+/// Bar on the e = 1 contact duration against the Hertz time of eq 3.5, at every step [%].
+pub const HERTZ_DURATION_BAR_PCT: f64 = 1.0;
+/// Bar on the comparisons with the LIGGGHTS 3.8 runs (durations, oblique rebound) [%].
+pub const LIGGGHTS_BAR_PCT: f64 = 0.5;
+/// The rows of LIGGGHTS' own half-step damping scheme (an option, not the default): the
+/// realised e against the requested e, shown beside the default scheme's, not gated.
+pub const HALF_STEP_METRIC: &str = "diagnostic: restitution-liggghts-half-step-scheme";
 
 /// What one resolution of the benchmark runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -347,7 +399,7 @@ impl Benchmark for DemContact {
          e = 1 against the analytic Hertz time (eq 3.5) and for e = 0.051, 0.5, 0.95 against LIGGGHTS 3.8; \
          an oblique frictional impact (e 0.5, mu 0.6, normal and tangential speed 0.1 m/s) against \
          LIGGGHTS 3.8. The default damping scheme (predicted velocity, windowed normal damping) is \
-         compared with LIGGGHTS' own half-step scheme in ungated rows."
+         compared with LIGGGHTS' own half-step scheme in diagnostic (ungated) rows. Every other row is gated at every time step."
     }
     fn references(&self) -> Vec<Reference> {
         vec![
@@ -398,7 +450,6 @@ impl Benchmark for DemContact {
         } else {
             None
         };
-        let gated = plan.divisor.is_none();
         if plan.speed < 0.0 {
             // oblique impact against LIGGGHTS
             let Some(lig) = liggghts.iter().find(|r| r.case.contains("oblique")) else {
@@ -434,8 +485,13 @@ impl Benchmark for DemContact {
                 ),
                 ("oblique-rebound-spin", r.rebound_spin, lig.rebound_spin),
             ] {
-                out.measurements
-                    .push(Measurement::relative(&case, metric, value, reference, 0.5));
+                out.measurements.push(Measurement::relative(
+                    &case,
+                    metric,
+                    value,
+                    reference,
+                    LIGGGHTS_BAR_PCT,
+                ));
             }
             return Ok(out);
         }
@@ -460,11 +516,13 @@ impl Benchmark for DemContact {
                 DampingVelocity::Predicted,
             )?;
             if e < 1.0 {
-                out.measurements.push(if gated {
-                    Measurement::relative(&case, "restitution", r.restitution, e, 0.1)
-                } else {
-                    Measurement::reported(&case, "restitution", r.restitution, e)
-                });
+                out.measurements.push(Measurement::relative(
+                    &case,
+                    "restitution",
+                    r.restitution,
+                    e,
+                    RESTITUTION_BAR_PCT,
+                ));
                 let (rl, _) = single_impact(
                     partner,
                     e,
@@ -477,27 +535,18 @@ impl Benchmark for DemContact {
                 )?;
                 out.measurements.push(Measurement::reported(
                     &case,
-                    "restitution-liggghts-half-step-scheme",
+                    HALF_STEP_METRIC,
                     rl.restitution,
                     e,
                 ));
             } else {
-                out.measurements.push(if gated {
-                    Measurement::relative(
-                        &case,
-                        "contact-duration-vs-hertz-eq-3.5",
-                        r.duration,
-                        t_hertz,
-                        1.0,
-                    )
-                } else {
-                    Measurement::reported(
-                        &case,
-                        "contact-duration-vs-hertz-eq-3.5",
-                        r.duration,
-                        t_hertz,
-                    )
-                });
+                out.measurements.push(Measurement::relative(
+                    &case,
+                    "contact-duration-vs-hertz-eq-3.5",
+                    r.duration,
+                    t_hertz,
+                    HERTZ_DURATION_BAR_PCT,
+                ));
             }
             if partner == Partner::Wall && [0.051, 0.5, 0.95].contains(&e) {
                 if let Some(lig) = liggghts.iter().find(|l| {
@@ -505,22 +554,13 @@ impl Benchmark for DemContact {
                         && l.restitution_requested == e
                         && l.normal_speed == speed
                 }) {
-                    out.measurements.push(if gated {
-                        Measurement::relative(
-                            &case,
-                            "contact-duration-vs-liggghts",
-                            r.duration,
-                            lig.duration,
-                            0.5,
-                        )
-                    } else {
-                        Measurement::reported(
-                            &case,
-                            "contact-duration-vs-liggghts",
-                            r.duration,
-                            lig.duration,
-                        )
-                    });
+                    out.measurements.push(Measurement::relative(
+                        &case,
+                        "contact-duration-vs-liggghts",
+                        r.duration,
+                        lig.duration,
+                        LIGGGHTS_BAR_PCT,
+                    ));
                 }
             }
         }
@@ -542,10 +582,7 @@ impl Benchmark for DemContact {
         let t = analytic_hertz_duration(Partner::Wall, 0.1);
         for (metric, tag) in [
             ("restitution", "default scheme"),
-            (
-                "restitution-liggghts-half-step-scheme",
-                "LIGGGHTS half-step scheme",
-            ),
+            (HALF_STEP_METRIC, "LIGGGHTS half-step scheme"),
         ] {
             for e in [0.051, 0.3, 0.9] {
                 let case = format!("wall e={e} u=0.1");
