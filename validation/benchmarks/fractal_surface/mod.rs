@@ -10,9 +10,9 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::surface::{
-    brown_surface, roughness_length_dimension, HeightField, PsdEstimator, SurfaceSpec,
-};
+use proppant::scene::schema::Wall;
+use proppant::scene::Scene;
+use proppant::surface::{roughness_length_dimension, HeightField, PsdEstimator};
 use std::time::Instant;
 
 /// Prescribed surface dimensions (seed Table 4.8, as generated in SynFrac).
@@ -65,6 +65,47 @@ pub struct ProfileStats {
 /// Per surface dimension: (D, PSD stats, roughness-length stats).
 pub type SurfaceCase = (f64, ProfileStats, ProfileStats);
 
+/// The base scene: a rough fracture of 128 x 128 elements, `scene.toml` beside this file.
+pub const SCENE: &str = include_str!("scene.toml");
+
+fn scene_file() -> String {
+    crate::repository_root()
+        .join("validation/benchmarks/fractal_surface/scene.toml")
+        .display()
+        .to_string()
+}
+
+/// The lower wall of the base scene's rough fracture with `n x n` elements, surface
+/// dimension `d` and generator seed `seed`, as `scene::build` makes it (through
+/// `scene::build::rough_fracture`, the translation that also gives the DEM meshes and the
+/// fluid mask): zero mean, RMS [`RMS`], spacing [`SPACING`].
+pub fn fracture_wall(n: usize, d: f64, seed: u64) -> proppant::Result<HeightField> {
+    let file = scene_file();
+    let mut scene = Scene::from_toml_str(SCENE, &file)?;
+    scene.domain.size[0] = n as f64 * SPACING;
+    scene.domain.size[2] = n as f64 * SPACING;
+    match scene.walls.first_mut() {
+        Some(Wall::RoughFracture {
+            fractal_dimension,
+            seed: wall_seed,
+            ..
+        }) => {
+            *fractal_dimension = d;
+            *wall_seed = seed;
+        }
+        _ => {
+            return Err(proppant::Error::invalid(
+                format!("{file}: walls[0].type"),
+                "not a rough fracture",
+                "\"rough-fracture\"",
+            ))
+        }
+    }
+    proppant::scene::validate::validate(&scene, &file)?;
+    let (fracture, _) = proppant::scene::build::rough_fracture(&scene, 0, &file)?;
+    Ok(fracture.lower)
+}
+
 fn surface_seed(n: usize, case: usize, s: usize) -> u64 {
     0x5afe_0000_0000_0000 ^ ((n as u64) << 24) ^ ((case as u64) << 16) ^ s as u64
 }
@@ -87,13 +128,7 @@ pub fn measure(
         let mut count = 0usize;
         for s in 0..seeds {
             let t0 = Instant::now();
-            let field = brown_surface(&SurfaceSpec::isotropic(
-                n,
-                SPACING,
-                d,
-                RMS,
-                surface_seed(n, c, s),
-            ))?;
+            let field = fracture_wall(n, d, surface_seed(n, c, s))?;
             t_gen += t0.elapsed().as_secs_f64();
             for k in 0..2 * n {
                 let profile: &[f64] = if k < n {
@@ -353,13 +388,7 @@ impl Benchmark for FractalSurface {
         if n == 128 {
             // The seed's Fig 6.1 analogue: a 10 mm x 4.5 mm window of each wall, RMS 0.25 mm.
             for (c, &d) in DIMENSIONS.iter().enumerate() {
-                let field = brown_surface(&SurfaceSpec::isotropic(
-                    n,
-                    SPACING,
-                    d,
-                    RMS,
-                    surface_seed(n, c, 0),
-                ))?;
+                let field = fracture_wall(n, d, surface_seed(n, c, 0))?;
                 let mut window = field.window(0.0, 0.0, 10e-3, 4.5e-3)?;
                 window.scale_to_rms(RMS)?;
                 let (lo, hi) = window
