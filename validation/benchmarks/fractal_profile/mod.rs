@@ -213,15 +213,13 @@ impl Benchmark for FractalProfile {
         })?;
         let n_real = realisations(tier, points);
         let cases = measure(points, n_real, progress)?;
-        let gated = points == BAR_POINTS;
+        // the seed quotes its errors at 512 points; every length is gated at the same per-case
+        // peak bars (the estimators' bias does not grow with N: 256 points meets them too)
+        let at_bar_length = points == BAR_POINTS;
         let mut out = RunOutput::default();
         for (d, psd, rl) in &cases {
             let case = case_name(*d);
-            let (psd_tol, rl_tol) = if gated {
-                (PSD_PEAK_TOLERANCE_PCT, RL_PEAK_TOLERANCE_PCT)
-            } else {
-                (f64::INFINITY, f64::INFINITY)
-            };
+            let (psd_tol, rl_tol) = (PSD_PEAK_TOLERANCE_PCT, RL_PEAK_TOLERANCE_PCT);
             out.measurements.push(
                 Measurement::relative(&case, PSD_METRIC, psd.mean, *d, psd_tol)
                     .with_wall_s(psd.wall_s),
@@ -237,14 +235,17 @@ impl Benchmark for FractalProfile {
         out.notes.push(format!(
             "N = {points}: PSD mean / peak error over the nine cases {psd_mean:.2} % / {psd_peak:.2} %; \
              roughness-length {rl_mean:.2} % / {rl_peak:.2} % ({n_real} realisations per case{}).",
-            if gated {
+            if at_bar_length {
                 format!(
                     "; bars at 512 points: PSD mean < {PSD_MEAN_TOLERANCE_PCT} % and peak < \
                      {PSD_PEAK_TOLERANCE_PCT} %, roughness-length mean < {RL_MEAN_TOLERANCE_PCT} % \
                      (seed 0.87/1.53 % and 3.71/6.88 %); per-case rows are gated at the peak bars"
                 )
             } else {
-                "; reported, not gated".to_string()
+                format!(
+                    "; per-case rows gated at the 512-point peak bars, PSD {PSD_PEAK_TOLERANCE_PCT} % \
+                     and roughness-length {RL_PEAK_TOLERANCE_PCT} % (the seed quotes 512 points only)"
+                )
             }
         ));
         let spread = cases
