@@ -37,6 +37,11 @@ impl KnownFailure {
 /// The largest ceiling an entry may carry, relative to the error it was measured at.
 pub const MAX_CEILING_FACTOR: f64 = 1.1;
 
+/// Why the Re 1000 cavity's v profile misses the 2 % bar at 64^2.
+const FLUID_CAVITY_64_REASON: &str = "Re 1000 lid-driven cavity at 64 x 64 cells (half Ghia's 129^2 grid): max |v - v_Ghia| on \
+     the horizontal centre line 2.003 % of the lid speed against the 2 % bar (u: 1.78 %, passes). The error falls at \
+     second order (6.70 / 8.17 % at 32^2, observed order 1.91 / 2.03, gated), so 128^2 (full tier) is expected near 0.5 %";
+
 /// Why the default damping scheme misses the 0.1 % restitution bar at dt = T_contact/20.
 const DEM_CONTACT_T20_REASON: &str = "dt = T_contact/20 is 2.5 x the step the time-step guard allows (hertz_fraction 0.02, \
      T_contact/50): the restitution study runs it on purpose (rayleigh_fraction = hertz_fraction = 1). The default \
@@ -45,6 +50,27 @@ const DEM_CONTACT_T20_REASON: &str = "dt = T_contact/20 is 2.5 x the step the ti
 
 /// The quick tier's known failures.
 pub const KNOWN_FAILURES: &[KnownFailure] = &[
+    // fluid-verification (helper h1): the Re 1000 cavity at 64^2.
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "fluid-verification",
+        case: "cavity-re1000",
+        resolution: "64",
+        metric: "cavity_re1000_v_horizontal_centreline_max_abs_err_pct_of_lid",
+        measured_error: 2.003,
+        ceiling: 2.2,
+        reason: FLUID_CAVITY_64_REASON,
+    },
+    KnownFailure {
+        tier: Tier::Full,
+        benchmark: "fluid-verification",
+        case: "cavity-re1000",
+        resolution: "64",
+        metric: "cavity_re1000_v_horizontal_centreline_max_abs_err_pct_of_lid",
+        measured_error: 2.003,
+        ceiling: 2.2,
+        reason: FLUID_CAVITY_64_REASON,
+    },
     // dem-contact (helper h1): the default damping scheme at dt = T_contact/20.
     KnownFailure {
         tier: Tier::Quick,

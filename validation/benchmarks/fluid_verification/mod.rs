@@ -597,7 +597,7 @@ fn case_resolutions(tier: Tier) -> Vec<(&'static str, Vec<usize>)> {
             ("staircase-mass", vec![10, 20, 40]),
             ("taylor-green", vec![16, 32, 64]),
             ("cavity-re100", vec![16, 24, 32]),
-            ("cavity-re1000", vec![16, 24, 32]),
+            ("cavity-re1000", vec![16, 24, 32, 64]),
         ],
         Tier::Full => vec![
             ("poiseuille-periodic", vec![10, 20, 40, 80]),
@@ -611,51 +611,159 @@ fn case_resolutions(tier: Tier) -> Vec<(&'static str, Vec<usize>)> {
     }
 }
 
-/// Gate of the cavity rows: the 2 % bar applies from this many cells on (Ghia used 129^2).
+/// Gate of the cavity rows: the 2 % bar applies from this many cells on (Ghia used 129^2):
+/// every Re 100 resolution; Re 1000 from 64 cells, its coarser rows gated through the
+/// observed order from 32 to 64 cells ([`CAVITY_ORDER_FROM`]).
 fn cavity_gate_from(reynolds: u32) -> usize {
     if reynolds >= 1000 {
-        128
+        64
     } else {
-        32
+        16
     }
 }
 
-/// L2 errors of earlier runs (case, cells) -> error, for observed orders.
-static L2_CACHE: Mutex<Vec<(String, usize, f64)>> = Mutex::new(Vec::new());
+/// The Re 1000 cavity's observed-order row is made at this many cells (against half of it;
+/// below 32 cells the Re 1000 error is not yet in its asymptotic range: 16 -> 32 gives ~1).
+const CAVITY_ORDER_FROM: usize = 64;
 
-fn cached_l2(case: &str, cells: usize) -> Option<f64> {
-    let cache = L2_CACHE.lock().unwrap_or_else(|e| e.into_inner());
+/// Rows of earlier runs (case, cells) -> measurements, for observed orders.
+static RUN_CACHE: Mutex<Vec<(String, usize, Vec<Measurement>)>> = Mutex::new(Vec::new());
+
+fn cached_rows(case: &str, cells: usize) -> Option<Vec<Measurement>> {
+    let cache = RUN_CACHE.lock().unwrap_or_else(|e| e.into_inner());
     cache
         .iter()
         .find(|(c, n, _)| c == case && *n == cells)
-        .map(|t| t.2)
+        .map(|t| t.2.clone())
 }
 
-fn store_l2(case: &str, cells: usize, l2: f64) {
-    let mut cache = L2_CACHE.lock().unwrap_or_else(|e| e.into_inner());
+fn store_rows(case: &str, cells: usize, rows: &[Measurement]) {
+    let mut cache = RUN_CACHE.lock().unwrap_or_else(|e| e.into_inner());
     cache.retain(|(c, n, _)| !(c == case && *n == cells));
-    cache.push((case.to_string(), cells, l2));
+    cache.push((case.to_string(), cells, rows.to_vec()));
 }
 
-/// Observed order from the errors at cells/2 and cells (computing the coarse one if needed).
-fn observed_order(
+/// The error of row `metric` (its `error_pct`: the relative error in %, or the value of an
+/// `abs` row against 0, e.g. an L2 error).
+fn error_of(rows: &[Measurement], metric: &str) -> f64 {
+    rows.iter()
+        .find(|m| m.metric == metric)
+        .map_or(f64::NAN, |m| m.error_pct)
+}
+
+/// Observed-order rows of one convergence study: for each (metric, order metric), the order
+/// log2(e(cells/2) / e(cells)) against the formal order 2, gated within 10 % of it. The
+/// coarse run is taken from the cache, or run by `coarse` if absent.
+fn order_rows(
     case: &str,
     cells: usize,
-    l2: f64,
-    coarse: impl FnOnce() -> Result<f64>,
-) -> Result<f64> {
-    let e_coarse = match cached_l2(case, cells / 2) {
-        Some(e) => e,
+    fine: &[Measurement],
+    pairs: &[(&str, &str)],
+    wall_s: f64,
+    coarse: impl FnOnce() -> Result<Vec<Measurement>>,
+) -> Result<Vec<Measurement>> {
+    let coarse_rows = match cached_rows(case, cells / 2) {
+        Some(rows) => rows,
         None => coarse()?,
     };
-    Ok((e_coarse / l2).ln() / 2f64.ln())
+    Ok(pairs
+        .iter()
+        .map(|(metric, order_metric)| {
+            // observed order p = log(e_2h / e_h) / log 2 (Roache 1998, eq 5.4.1 with r = 2)
+            let order = (error_of(&coarse_rows, metric) / error_of(fine, metric)).ln() / 2f64.ln();
+            Measurement::relative(case, *order_metric, order, FORMAL_ORDER, ORDER_BAND_PCT)
+                .with_wall_s(wall_s)
+        })
+        .collect())
 }
 
-fn l2_of(ms: &[Measurement]) -> f64 {
-    ms.iter()
-        .find(|m| m.metric.contains("l2_error"))
-        .map(|m| m.value)
-        .unwrap_or(f64::NAN)
+/// Formal order of the solver's space-time discretisation (MAC central differences, AB2 /
+/// Crank-Nicolson): every observed order is gated against it.
+const FORMAL_ORDER: f64 = 2.0;
+/// Band of the observed orders around [`FORMAL_ORDER`] [%].
+const ORDER_BAND_PCT: f64 = 10.0;
+
+/// The studies of a Poiseuille case: the L2 error (existing row), the centre line and the
+/// pressure gradient (issue 17: their coarse rows are gated through these orders).
+fn poiseuille_order_pairs(gradient_metric: &'static str) -> [(&'static str, &'static str); 3] {
+    [
+        (
+            "poiseuille_l2_error_rel_abs",
+            "poiseuille_l2_observed_order",
+        ),
+        (
+            "poiseuille_centreline_velocity_over_u_mean",
+            "poiseuille_centreline_observed_order",
+        ),
+        (
+            gradient_metric,
+            "poiseuille_pressure_gradient_observed_order",
+        ),
+    ]
+}
+
+const PERIODIC_GRADIENT: &str = "poiseuille_forcing_pressure_gradient_over_12_nu_U_per_a2";
+const INLET_GRADIENT: &str = "poiseuille_dpdx_over_12_mu_U_per_a2";
+
+/// The rows of one cavity run (max centre-line errors in % of the lid speed, divergence).
+fn cavity_rows(
+    re: u32,
+    cells: usize,
+    eu: f64,
+    ev: f64,
+    divergence: f64,
+    w: f64,
+) -> Vec<Measurement> {
+    let case = format!("cavity-re{re}");
+    let gate = if cells >= cavity_gate_from(re) {
+        2.0
+    } else {
+        f64::INFINITY
+    };
+    vec![
+        Measurement::absolute(
+            &case,
+            format!("cavity_re{re}_u_vertical_centreline_max_abs_err_pct_of_lid"),
+            eu,
+            0.0,
+            gate,
+        )
+        .with_wall_s(w),
+        Measurement::absolute(
+            &case,
+            format!("cavity_re{re}_v_horizontal_centreline_max_abs_err_pct_of_lid"),
+            ev,
+            0.0,
+            gate,
+        )
+        .with_wall_s(w),
+        Measurement::absolute(&case, "divergence_max_abs_h_over_U", divergence, 0.0, 1e-8)
+            .with_wall_s(w),
+    ]
+}
+
+/// The Taylor-Green rows of one run (without the divergence row).
+fn taylor_green_rows(l2: f64, ke: f64, ke_exact: f64, cells: usize, w: f64) -> Vec<Measurement> {
+    let case = "taylor-green";
+    let gate = if cells >= 64 { 1.0 } else { f64::INFINITY };
+    vec![
+        Measurement::absolute(
+            case,
+            "taylor-green_l2_velocity_error_rel_abs",
+            l2,
+            0.0,
+            f64::INFINITY,
+        )
+        .with_wall_s(w),
+        Measurement::relative(
+            case,
+            "taylor-green_kinetic_energy_ratio_at_t",
+            ke,
+            ke_exact,
+            gate,
+        )
+        .with_wall_s(w),
+    ]
 }
 
 pub struct FluidVerification;
@@ -718,41 +826,35 @@ impl Benchmark for FluidVerification {
         let mut out = RunOutput::default();
         let cases = case_resolutions(tier);
         let wants = |case: &str| cases.iter().any(|(c, r)| *c == case && r.contains(&cells));
-        if wants("poiseuille-periodic") {
-            let case = "poiseuille-periodic";
-            let r = poiseuille_periodic(cells, progress)?;
-            let l2 = l2_of(&r.measurements);
-            store_l2(case, cells, l2);
-            out.measurements.extend(r.measurements);
-            if cells >= 20 {
-                let order = observed_order(case, cells, l2, || {
-                    Ok(l2_of(
-                        &poiseuille_periodic(cells / 2, progress)?.measurements,
-                    ))
-                })?;
-                out.measurements.push(
-                    Measurement::relative(case, "poiseuille_l2_observed_order", order, 2.0, 10.0)
-                        .with_wall_s(r.wall_s),
-                );
+        for (case, gradient) in [
+            ("poiseuille-periodic", PERIODIC_GRADIENT),
+            ("poiseuille-inlet-outlet", INLET_GRADIENT),
+        ] {
+            if !wants(case) {
+                continue;
             }
-            out.stage_seconds.push((case.into(), r.wall_s));
-        }
-        if wants("poiseuille-inlet-outlet") {
-            let case = "poiseuille-inlet-outlet";
-            let r = poiseuille_inlet_outlet(cells, progress)?;
-            let l2 = l2_of(&r.measurements);
-            store_l2(case, cells, l2);
-            out.measurements.extend(r.measurements);
+            let run_case = |n: usize| -> Result<CaseResult> {
+                if case == "poiseuille-periodic" {
+                    poiseuille_periodic(n, progress)
+                } else {
+                    poiseuille_inlet_outlet(n, progress)
+                }
+            };
+            let r = run_case(cells)?;
+            store_rows(case, cells, &r.measurements);
             if cells >= 20 {
-                let order = observed_order(case, cells, l2, || {
-                    Ok(l2_of(
-                        &poiseuille_inlet_outlet(cells / 2, progress)?.measurements,
-                    ))
-                })?;
-                out.measurements.push(
-                    Measurement::relative(case, "poiseuille_l2_observed_order", order, 2.0, 10.0)
-                        .with_wall_s(r.wall_s),
-                );
+                let orders = order_rows(
+                    case,
+                    cells,
+                    &r.measurements,
+                    &poiseuille_order_pairs(gradient),
+                    r.wall_s,
+                    || Ok(run_case(cells / 2)?.measurements),
+                )?;
+                out.measurements.extend(r.measurements);
+                out.measurements.extend(orders);
+            } else {
+                out.measurements.extend(r.measurements);
             }
             out.stage_seconds.push((case.into(), r.wall_s));
         }
@@ -769,36 +871,31 @@ impl Benchmark for FluidVerification {
         if wants("taylor-green") {
             let case = "taylor-green";
             let (l2, ke, ke_exact, r) = taylor_green(cells, progress)?;
-            store_l2(case, cells, l2);
             let w = r.wall_s;
-            let gate = if cells >= 64 { 1.0 } else { f64::INFINITY };
-            out.measurements.push(
-                Measurement::absolute(
-                    case,
-                    "taylor-green_l2_velocity_error_rel_abs",
-                    l2,
-                    0.0,
-                    f64::INFINITY,
-                )
-                .with_wall_s(w),
-            );
-            out.measurements.push(
-                Measurement::relative(
-                    case,
-                    "taylor-green_kinetic_energy_ratio_at_t",
-                    ke,
-                    ke_exact,
-                    gate,
-                )
-                .with_wall_s(w),
-            );
+            let rows = taylor_green_rows(l2, ke, ke_exact, cells, w);
+            store_rows(case, cells, &rows);
+            out.measurements.extend(rows.iter().cloned());
             if cells >= 32 {
-                let order =
-                    observed_order(case, cells, l2, || Ok(taylor_green(cells / 2, progress)?.0))?;
-                out.measurements.push(
-                    Measurement::relative(case, "taylor-green_l2_observed_order", order, 2.0, 10.0)
-                        .with_wall_s(w),
-                );
+                out.measurements.extend(order_rows(
+                    case,
+                    cells,
+                    &rows,
+                    &[
+                        (
+                            "taylor-green_l2_velocity_error_rel_abs",
+                            "taylor-green_l2_observed_order",
+                        ),
+                        (
+                            "taylor-green_kinetic_energy_ratio_at_t",
+                            "taylor-green_kinetic_energy_observed_order",
+                        ),
+                    ],
+                    w,
+                    || {
+                        let (l2, ke, ke_exact, r) = taylor_green(cells / 2, progress)?;
+                        Ok(taylor_green_rows(l2, ke, ke_exact, cells / 2, r.wall_s))
+                    },
+                )?);
             }
             out.measurements.push(
                 Measurement::absolute(
@@ -820,54 +917,52 @@ impl Benchmark for FluidVerification {
             }
             let (eu, ev, r) = cavity(re, cells, progress)?;
             let w = r.wall_s;
-            let gate = if cells >= cavity_gate_from(re) {
-                2.0
-            } else {
-                f64::INFINITY
-            };
-            out.measurements.push(
-                Measurement::absolute(
+            let rows = cavity_rows(re, cells, eu, ev, r.max_divergence_normalised, w);
+            store_rows(&case, cells, &rows);
+            out.measurements.extend(rows.iter().cloned());
+            if re >= 1000 && cells >= CAVITY_ORDER_FROM {
+                out.measurements.extend(order_rows(
                     &case,
-                    format!("cavity_re{re}_u_vertical_centreline_max_abs_err_pct_of_lid"),
-                    eu,
-                    0.0,
-                    gate,
-                )
-                .with_wall_s(w),
-            );
-            out.measurements.push(
-                Measurement::absolute(
-                    &case,
-                    format!("cavity_re{re}_v_horizontal_centreline_max_abs_err_pct_of_lid"),
-                    ev,
-                    0.0,
-                    gate,
-                )
-                .with_wall_s(w),
-            );
-            out.measurements.push(
-                Measurement::absolute(
-                    &case,
-                    "divergence_max_abs_h_over_U",
-                    r.max_divergence_normalised,
-                    0.0,
-                    1e-8,
-                )
-                .with_wall_s(w),
-            );
+                    cells,
+                    &rows,
+                    &[
+                        (
+                            "cavity_re1000_u_vertical_centreline_max_abs_err_pct_of_lid",
+                            "cavity_re1000_u_observed_order",
+                        ),
+                        (
+                            "cavity_re1000_v_horizontal_centreline_max_abs_err_pct_of_lid",
+                            "cavity_re1000_v_observed_order",
+                        ),
+                    ],
+                    w,
+                    || {
+                        let (eu, ev, r) = cavity(re, cells / 2, progress)?;
+                        Ok(cavity_rows(
+                            re,
+                            cells / 2,
+                            eu,
+                            ev,
+                            r.max_divergence_normalised,
+                            r.wall_s,
+                        ))
+                    },
+                )?);
+            }
             out.figures.extend(r.figures);
             out.stage_seconds.push((case.clone(), w));
         }
         out.notes.push(
             "Centre-line velocities of the channels are the quadratic through the three cell-centre samples \
              nearest the centre (the discrete Poiseuille profile is a parabola shifted by G h^2 / (8 nu)); \
-             the centre-line bar (0.5 %) is gated from 20 cells across, coarser rows are reported."
+             the centre-line bar (0.5 %) is gated from 20 cells across; the 10-cell rows of the centre line, \
+             the L2 error and the pressure gradient are gated through their observed orders (within 10 % of 2)."
                 .to_string(),
         );
         out.notes.push(format!(
             "Cavity rows are gated at 2 % of the lid speed from {} cells (Re 100) and {} cells (Re 1000) on; \
-             coarser rows (the quick tier's Re 1000) are reported, not gated: the 2 % bar needs a grid \
-             comparable to Ghia's 129 x 129, which belongs to the full tier.",
+             the coarser Re 1000 rows are gated through the observed order of the max error from 32 to 64 cells \
+             (within 10 % of 2; from 16 cells the error is not yet asymptotic).",
             cavity_gate_from(100),
             cavity_gate_from(1000)
         ));
