@@ -228,11 +228,13 @@ impl Simulation {
         }
     }
 
-    /// The CFD step of a fluid-only scene [s] (`time.cfd_dt`, or the CFL step).
+    /// The CFD step of a fluid-only scene [s]: `time.cfd_dt`, or for `"auto"` the fluid's
+    /// own automatic step (the CFL step at `time.cfl`, shortened to the explicit viscous
+    /// limit when that is within a factor 2: `FluidSolver::adaptive_dt`).
     fn fluid_dt(&self, f: &FluidSolver) -> f64 {
         match self.scene.time.cfd_dt {
             TimeStep::Fixed(dt) => dt,
-            TimeStep::Auto(_) => f.stable_dt(self.scene.time.cfl),
+            TimeStep::Auto(_) => f.adaptive_dt(),
         }
     }
 

@@ -49,10 +49,11 @@ pub struct StepReport {
 }
 
 impl FluidSolver {
-    /// One step at `stable_dt(numerics.cfl)`; with the `Auto` viscous scheme the step is
-    /// shortened to the explicit viscous limit if that is at least half the CFL step
-    /// (an explicit step costs far less than an implicit one).
-    pub fn step_adaptive(&mut self) -> Result<StepReport> {
+    /// The automatic step [s]: `stable_dt(numerics.cfl)`; with the `Auto` viscous scheme
+    /// shortened to the explicit viscous limit if that is at least half the CFL step (an
+    /// explicit step costs far less than an implicit one). Not finite for a fluid at rest
+    /// with no forcing.
+    pub fn adaptive_dt(&self) -> f64 {
         let mut dt = self.stable_dt(self.numerics.cfl);
         let nu = self.viscosity / self.density;
         if self.numerics.viscous_scheme == ViscousScheme::Auto && nu > 0.0 {
@@ -62,6 +63,12 @@ impl FluidSolver {
                 dt = dt_visc;
             }
         }
+        dt
+    }
+
+    /// One step of [`Self::adaptive_dt`].
+    pub fn step_adaptive(&mut self) -> Result<StepReport> {
+        let dt = self.adaptive_dt();
         if !dt.is_finite() {
             return Err(Error::invalid(
                 "dt (adaptive)",
