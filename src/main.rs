@@ -129,7 +129,10 @@ fn run(scene: &Path, out: Option<PathBuf>, restart: Option<PathBuf>) -> ExitCode
                     .iter()
                     .map(|s| format!("{} {:.0} %", s.name, 100.0 * s.seconds / total))
                     .collect();
-                println!("time per stage (stages.csv): {}", parts.join(", "));
+                let builds = summary
+                    .neighbour_builds
+                    .map_or(String::new(), |n| format!("; {n} neighbour-list builds"));
+                println!("time per stage (stages.csv): {}{builds}", parts.join(", "));
             }
             ExitCode::SUCCESS
         }

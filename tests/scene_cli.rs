@@ -119,7 +119,10 @@ fn run_writes_outputs_and_exits_zero() {
         .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
         .sum();
     assert!((share - 1.0).abs() < 1e-3, "shares sum to {share}");
-    assert!(stdout.contains("time per stage"), "{stdout}");
+    assert!(
+        stdout.contains("time per stage") && stdout.contains("neighbour-list builds"),
+        "{stdout}"
+    );
     let (code, _, stderr) = proppant(&[
         "run",
         "examples/rebound_drop.toml",

@@ -48,6 +48,8 @@ pub struct RunSummary {
     pub checkpoint: PathBuf,
     /// Wall seconds per stage of the step over this run (also in `stages.csv`).
     pub stages: Vec<StageTime>,
+    /// Neighbour-list builds of the DEM over the run (None without particles).
+    pub neighbour_builds: Option<u64>,
 }
 
 /// Columns of `series.csv` common to every scene.
@@ -336,6 +338,7 @@ pub fn run_scene(
         vtk_files: outputs.written,
         checkpoint: checkpoint_path,
         stages,
+        neighbour_builds: sim.dem().map(|d| d.neighbor_list().builds),
     })
 }
 
