@@ -485,6 +485,44 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     },
     KnownFailure {
         tier: Tier::Quick,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.125 linear",
+        resolution: "x/d=0.125",
+        metric: "K",
+        measured_error: 8.49,
+        ceiling: 9.3,
+        reason: "the LINEAR IB forcing option at 8 cells/d (bar 3 %, issue 17): 8.5 % high at \
+                 solid fraction 0.125; the linear profile on the covered first-layer faces \
+                 leaves faces 0.5-1 h from the surface free, so the body acts larger (study in \
+                 the README). The default quadratic forcing passes (+0.7 %)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.216 linear",
+        resolution: "x/d=0.125",
+        metric: "K",
+        measured_error: 12.72,
+        ceiling: 13.9,
+        reason: "the LINEAR IB forcing option at 8 cells/d (bar 3 %, issue 17): 12.7 % high at \
+                 solid fraction 0.216 (as c = 0.125: the body acts larger). The default \
+                 quadratic forcing passes (+0.2 %)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.125 linear",
+        resolution: "x/d=0.0833",
+        metric: "K",
+        measured_error: 4.61,
+        ceiling: 5.0,
+        reason: "the LINEAR IB forcing option at 12 cells/d (bar 3 %, issue 17): 4.6 % high at \
+                 solid fraction 0.125 (its error depends on where the surface cuts the grid, \
+                 +1 to +7 % over sub-cell positions at 8-12 cells/d). The default quadratic \
+                 forcing passes (+0.3 %)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
         benchmark: "wall-settling",
         case: "stokes d/a=0.4 linear",
         resolution: "x/d=0.1136",

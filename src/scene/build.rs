@@ -390,7 +390,9 @@ pub fn build_dem(scene: &Scene, file: &str, scene_dir: &Path) -> Result<Option<D
 
 fn face_condition(bc: &FluidBoundary) -> FaceBc {
     match bc {
-        FluidBoundary::NoSlip => FaceBc::NO_SLIP,
+        FluidBoundary::NoSlip { velocity } => FaceBc::Wall {
+            velocity: *velocity,
+        },
         FluidBoundary::Slip => FaceBc::Slip,
         FluidBoundary::Periodic => FaceBc::Periodic,
         FluidBoundary::Inlet {
@@ -532,6 +534,9 @@ pub fn build_fluid(scene: &Scene, file: &str) -> Result<Option<FluidSolver>> {
             }
         }
     }
+    if let Some(u) = fl.initial_velocity {
+        solver.set_velocity(|d, _| u[d]);
+    }
     if let Some(mask) = rough_fracture_mask(scene, &grid, file)? {
         solver
             .set_solid(mask)
@@ -665,6 +670,58 @@ mod tests {
         .to_string();
         assert!(
             e.contains("fluid.mean_velocity") && e.contains("one axis"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn initial_velocity_and_moving_no_slip_walls_reach_the_fluid() {
+        let text = r#"
+[domain]
+size = [1e-3, 1e-3, 2e-3]
+[fluid]
+density = 1000.0
+viscosity = 0.001
+cell_size = 2.5e-4
+initial_velocity = [0.0, 0.0, 0.01]
+[fluid.boundary]
+x_min = { type = "periodic" }
+x_max = { type = "periodic" }
+y_min = { type = "no-slip", velocity = [0.0, 0.0, 0.01] }
+y_max = { type = "no-slip" }
+z_min = { type = "periodic" }
+z_max = { type = "periodic" }
+[time]
+end = 0.01
+"#;
+        let sim = build_text(text).unwrap();
+        let f = sim.fluid().unwrap();
+        assert_eq!(
+            f.boundaries().faces[2],
+            FaceBc::Wall {
+                velocity: [0.0, 0.0, 0.01]
+            }
+        );
+        assert_eq!(f.boundaries().faces[3], FaceBc::NO_SLIP);
+        let w = &f.velocity[2];
+        assert!(w.interior_indices().all(|c| w.data[c] == 0.01));
+        let u = &f.velocity[0];
+        assert!(u.interior_indices().all(|c| u.data[c] == 0.0));
+        // At rest without the key; a wall velocity normal to its face is refused.
+        let rest = build_text(&text.replace("initial_velocity = [0.0, 0.0, 0.01]\n", "")).unwrap();
+        let w = &rest.fluid().unwrap().velocity[2];
+        assert!(w.interior_indices().all(|c| w.data[c] == 0.0));
+        let e = Scene::from_toml_str(
+            &text.replace(
+                "velocity = [0.0, 0.0, 0.01] }",
+                "velocity = [0.0, 0.01, 0.0] }",
+            ),
+            "s.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("fluid.boundary.y_min.velocity") && e.contains("tangential"),
             "{e}"
         );
     }

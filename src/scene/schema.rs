@@ -103,6 +103,10 @@ pub struct Fluid {
     pub cell_size: f64,
     /// Target bulk velocity held by mean-velocity forcing in a periodic channel [m/s].
     pub mean_velocity: Option<[f64; 3]>,
+    /// Uniform initial velocity of the fluid [m/s] (default: at rest), e.g. the free
+    /// stream of a uniform inflow, so the run does not start from an impulsive inlet.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_velocity: Option<[f64; 3]>,
     pub boundary: FluidBoundaries,
 }
 
@@ -122,7 +126,12 @@ pub struct FluidBoundaries {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum FluidBoundary {
-    NoSlip,
+    /// No-slip wall, at rest or moving tangentially at `velocity` [m/s] (its component
+    /// normal to the face must be zero), e.g. the walls seen from a body moving between them.
+    NoSlip {
+        #[serde(default, skip_serializing_if = "is_zero3")]
+        velocity: [f64; 3],
+    },
     Slip,
     Periodic,
     /// Prescribed inflow with a profile and mean normal speed [m/s].
@@ -201,6 +210,10 @@ pub struct ParticleGroup {
 
 fn is_false(value: &bool) -> bool {
     !*value
+}
+
+fn is_zero3(value: &[f64; 3]) -> bool {
+    *value == [0.0; 3]
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

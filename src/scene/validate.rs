@@ -178,6 +178,21 @@ fn validate_fluid(c: &Checker, scene: &Scene) -> Result<()> {
                         "a finite speed [m/s]",
                     ))
                 }
+                FluidBoundary::NoSlip { velocity } => {
+                    c.finite3(&format!("fluid.boundary.{face}.velocity"), *velocity)?;
+                    let normal = match face.as_bytes()[0] {
+                        b'x' => 0,
+                        b'y' => 1,
+                        _ => 2,
+                    };
+                    if velocity[normal] != 0.0 {
+                        return Err(c.err(
+                            &format!("fluid.boundary.{face}.velocity"),
+                            format!("{velocity:?}"),
+                            "a tangential velocity: its component normal to the face zero",
+                        ));
+                    }
+                }
                 FluidBoundary::FixedPressure { pressure } if !pressure.is_finite() => {
                     return Err(c.err(
                         &format!("fluid.boundary.{face}.pressure"),
@@ -190,6 +205,9 @@ fn validate_fluid(c: &Checker, scene: &Scene) -> Result<()> {
         }
         if let Some(u) = fl.mean_velocity {
             c.finite3("fluid.mean_velocity", u)?;
+        }
+        if let Some(u) = fl.initial_velocity {
+            c.finite3("fluid.initial_velocity", u)?;
         }
     }
 

@@ -4,24 +4,22 @@
 //! linear IB forcing; and (full tier) an isolated sphere at Re_p = 1-100 against an
 //! independent FEM solution ([`ISOLATED_FULL`]), a free sphere in the array, and a free
 //! sphere settling from rest ([`crate::setups::free_settling`]) against Clift-Grace-Weber.
-//! Resolution `x/d=<1/N>`: N nominal cells per diameter; the bar is 3 % at 10 (8 for the
-//! isolated sphere). Set-up, references, bars, cost and the measurements:
+//! Resolution `x/d=<1/N>`: N nominal cells per diameter; the bar is 3 % at every
+//! resolution. The array and isolated-sphere cases are scenes (`array.toml`,
+//! `isolated.toml` in the benchmark's folder) built and stepped through the scene driver
+//! ([`crate::setups::resolved_scene`]). Set-up, references, bars, cost and the measurements:
 //! `validation/benchmarks/ib_drag_verification/README.md`.
 
 use crate::setups::free_settling::{
     run_free_array, run_free_settling, FreeSettlingSetup, FULL_SIZE,
 };
+use crate::setups::resolved_scene::{self, SteadyStop};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::coupling::resolved::{
-    run_to_steady, ForcingScheme, IbCoupling, ParticleCoverage, ParticleView, SteadyOptions,
-    MIN_CELLS_PER_DIAMETER,
-};
-use proppant::fluid::{
-    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, ViscousScheme,
-};
+use proppant::coupling::resolved::{ForcingScheme, ParticleCoverage, MIN_CELLS_PER_DIAMETER};
+use proppant::scene::schema::{Coupling, FluidBoundary, InletProfile, ParticleBoundary};
 use proppant::{Error, Result};
 use std::f64::consts::PI;
 
@@ -34,12 +32,18 @@ const ISOLATED_CSV: &str = include_str!(concat!(
     "/../reference-data/isolated_sphere_cd_computed.csv"
 ));
 
-/// Gate (per cent) at 10 cells per diameter, issue 7.
-const TOLERANCE_AT_10: f64 = 3.0;
-/// Gate (per cent) of the isolated sphere at 8 cells per diameter, issue 7.
-const TOLERANCE_ISOLATED_AT_8: f64 = 3.0;
-/// Gate (per cent) of the free-settling terminal velocity at 10 cells per diameter (issue 7).
-const TOLERANCE_FREE_SETTLING_AT_10: f64 = 3.0;
+/// The benchmark's folder: its scene files `array.toml` and `isolated.toml`.
+const FOLDER: &str = "ib_drag_verification";
+
+/// Gate (per cent) of the array K at every resolution (issue 7's 3 % at 10 cells per
+/// diameter, applied at 8, 10, 12 and 16 by issue 17).
+const TOLERANCE_ARRAY: f64 = 3.0;
+/// Gate (per cent) of the isolated sphere's Cd at every resolution (issue 7 at 8 cells per
+/// diameter; every resolution by issue 17).
+const TOLERANCE_ISOLATED: f64 = 3.0;
+/// Gate (per cent) of the free-settling terminal velocity at every resolution (issue 7 at
+/// 10 cells per diameter; every resolution by issue 17).
+const TOLERANCE_FREE_SETTLING: f64 = 3.0;
 
 pub struct IbDragVerification;
 
@@ -135,45 +139,55 @@ pub fn run_array_at(
     if cells < MIN_CELLS_PER_DIAMETER {
         return Err(Error::invalid("cells per diameter", cells, ">= 8"));
     }
-    let viscosity = 1.0; // Re = rho U d / mu = 1e-6: Stokes flow
-    let density = 1000.0;
-    let bulk_velocity = 1.0e-3;
-    let grid = Grid::new(n, n, n, h, [0.0; 3])?;
-    let mut fluid = FluidSolver::new(grid, Boundaries::triply_periodic(), density, viscosity)?;
-    // Explicit viscous term: the implicit solve would let the fictitious interior fluid
-    // exchange momentum with the outside within a step (measured: 10 % low K at nu dt/h^2 = 0.2).
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
-    fluid.numerics.check_direct_solve = false;
-    fluid.set_mean_velocity_forcing(Some(MeanVelocityForcing {
-        axis: 0,
-        target: bulk_velocity,
-    }))?;
-    fluid.set_velocity(|d, _| if d == 0 { bulk_velocity } else { 0.0 });
-    let mut ib = IbCoupling::new(&fluid);
-    ib.forcing = forcing;
-    let position = [std::array::from_fn(|d| 0.5 * box_side + shift_cells[d] * h)];
-    let zero = [[0.0; 3]];
-    let radius = [0.5 * diameter];
-    let particles = ParticleView {
-        position: &position,
-        velocity: &zero,
-        angular_velocity: &zero,
-        radius: &radius,
+    // The scene file's fluid: Re = rho U d / mu = 1e-6 (Stokes flow), U held by
+    // mean-velocity forcing along x; the benchmark varies the box, cell size, forcing and step.
+    let (mut scene, path) = resolved_scene::load(FOLDER, "array.toml")?;
+    let (density, viscosity, bulk_velocity) = match &scene.fluid {
+        Some(f) => (
+            f.density,
+            f.viscosity,
+            f.mean_velocity.map_or(f64::NAN, |u| u[0]),
+        ),
+        None => return Err(Error::invalid("array.toml: [fluid]", "missing", "present")),
     };
-    let dt = 0.95 * fluid.stable_dt(0.5) * dt_factor;
-    let result = run_to_steady(
-        &mut fluid,
-        &mut ib,
-        particles,
-        SteadyOptions {
-            dt,
+    scene.domain.size = [box_side; 3];
+    if let Some(f) = scene.fluid.as_mut() {
+        f.cell_size = h;
+    }
+    let centre: [f64; 3] = std::array::from_fn(|d| 0.5 * box_side + shift_cells[d] * h);
+    scene.particles[0].diameter = Some(diameter);
+    scene.particles[0].positions = vec![centre];
+    if let Coupling::Resolved { forcing: f, .. } = &mut scene.coupling {
+        *f = forcing;
+    }
+    // 0.95 of the explicit viscous bound h^2 / (16 nu) (the step is viscous-limited at
+    // Re = 1e-6) or of the CFL-0.5 bound at U, whichever is smaller; the viscous term is
+    // then explicit (an implicit solve would let the fictitious interior fluid exchange
+    // momentum with the outside within a step: measured 10 % low K at nu dt/h^2 = 0.2).
+    let nu = viscosity / density;
+    let dt = 0.95
+        * (0.5 * h / bulk_velocity).min(proppant::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / nu)
+        * dt_factor;
+    resolved_scene::set_cfd_step(&mut scene, dt)?;
+    scene.time.end = max_steps as f64 * dt;
+    let mut sim = resolved_scene::build_varied(&scene, &path)?;
+    let result = resolved_scene::run_to_steady(
+        &mut sim,
+        SteadyStop {
             window: 50,
             tolerance: 2e-5,
             min_steps: 200,
             max_steps,
         },
-        &mut |_| {},
     )?;
+    let fluid = sim
+        .fluid()
+        .ok_or_else(|| Error::Fault("the array scene has no fluid".into()))?;
+    let ib = sim
+        .ib()
+        .ok_or_else(|| Error::Fault("the array scene has no resolved coupling".into()))?;
+    let position = [centre];
+    let radius = [0.5 * diameter];
     let stokes = 6.0 * PI * viscosity * 0.5 * diameter * bulk_velocity;
     let mut coverage = ParticleCoverage::default();
     coverage.compute_faces(&ib.layouts, position[0], radius[0]);
@@ -198,7 +212,7 @@ pub fn run_array_at(
     Ok(ArrayRun {
         bulk_end_ratio: bulk_end / bulk_velocity,
         interior_slip: interior_slip / bulk_velocity,
-        k: result.diagnostics[0].force[0] / stokes,
+        k: result.forces[0][0] / stokes,
         k_from_gradient: density * fluid.forcing_acceleration() * box_side.powi(3) / stokes,
         cells_per_diameter: cells,
         cells_per_side: n,
@@ -275,46 +289,68 @@ pub fn run_isolated_with(
     setup: IsolatedSetup,
     log: &mut dyn FnMut(usize, f64, f64),
 ) -> Result<IsolatedRun> {
-    let diameter = 4.0e-4;
+    let (mut scene, path) = resolved_scene::load(FOLDER, "isolated.toml")?;
+    let (density, viscosity) = match &scene.fluid {
+        Some(f) => (f.density, f.viscosity),
+        None => {
+            return Err(Error::invalid(
+                "isolated.toml: [fluid]",
+                "missing",
+                "present",
+            ))
+        }
+    };
+    let diameter = scene.particles[0].diameter.unwrap_or(f64::NAN);
     let cells = setup.cells_per_diameter;
     let h = diameter / cells;
     let width_cells = (setup.width * cells).round() as usize;
     let length_cells = ((setup.upstream + setup.downstream) * cells).round() as usize;
-    let density = 1000.0;
-    let viscosity = 0.003;
+    // Re_p = rho U d / mu.
     let speed = setup.reynolds * viscosity / (density * diameter);
-    let grid = Grid::new(length_cells, width_cells, width_cells, h, [0.0; 3])?;
-    let side = match setup.lateral {
-        Lateral::Slip => FaceBc::Slip,
-        Lateral::Periodic => FaceBc::Periodic,
+    let extent = [
+        length_cells as f64 * h,
+        width_cells as f64 * h,
+        width_cells as f64 * h,
+    ];
+    scene.domain.size = extent;
+    let lateral = match setup.lateral {
+        Lateral::Slip => FluidBoundary::Slip,
+        Lateral::Periodic => FluidBoundary::Periodic,
     };
-    let mut faces: [FaceBc; 6] = std::array::from_fn(|_| side.clone());
-    faces[0] = FaceBc::Inlet(InletProfile::Uniform(speed));
-    faces[1] = FaceBc::Outlet;
-    let mut fluid = FluidSolver::new(grid, Boundaries { faces }, density, viscosity)?;
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
-    fluid.numerics.check_direct_solve = false;
-    fluid.set_velocity(|d, _| if d == 0 { speed } else { 0.0 });
-    let mut ib = IbCoupling::new(&fluid);
-    ib.forcing = setup.forcing;
-    ib.far_field_velocity = [speed, 0.0, 0.0];
-    let e = grid.extent();
-    let position = [[setup.upstream * diameter, 0.5 * e[1], 0.5 * e[2]]];
-    let zero = [[0.0; 3]];
-    let radius = [0.5 * diameter];
-    let particles = ParticleView {
-        position: &position,
-        velocity: &zero,
-        angular_velocity: &zero,
-        radius: &radius,
+    let particle_side = match setup.lateral {
+        Lateral::Slip => ParticleBoundary::Reflect,
+        Lateral::Periodic => ParticleBoundary::Periodic,
     };
+    scene.domain.particle_boundary = [ParticleBoundary::Reflect, particle_side, particle_side];
+    if let Some(f) = scene.fluid.as_mut() {
+        f.cell_size = h;
+        f.initial_velocity = Some([speed, 0.0, 0.0]);
+        let b = &mut f.boundary;
+        b.x_min = FluidBoundary::Inlet {
+            profile: InletProfile::Uniform,
+            mean_velocity: speed,
+        };
+        for face in [&mut b.y_min, &mut b.y_max, &mut b.z_min, &mut b.z_max] {
+            *face = lateral.clone();
+        }
+    }
+    scene.particles[0].positions =
+        vec![[setup.upstream * diameter, 0.5 * extent[1], 0.5 * extent[2]]];
+    if let Coupling::Resolved { forcing, .. } = &mut scene.coupling {
+        *forcing = setup.forcing;
+    }
     // Nominal step: 0.225 h / U (half the CFL-0.5 bound at the inflow speed: the flow
     // speeds up around the sphere) or 0.95 of the explicit viscous bound, whichever is
-    // smaller; each step is capped at 0.95 of the solver's bound at the current velocity
-    // (measured: at Re = 100 the fixed 0.225 h / U broke the CFL bound within 50 steps).
+    // smaller; each step is capped at 0.95 of the solver's CFL bound at the current
+    // velocity (measured: at Re = 100 the fixed 0.225 h / U broke the CFL bound within
+    // 50 steps). The driver has no flow-adaptive resolved step yet (issue 26), so the
+    // cap is set on the DEM step (the CFD step is interval x dem_dt) between steps.
     let nu = viscosity / density;
     let dt = (0.225 * h / speed).min(0.95 * proppant::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / nu);
-    let duration = setup.flow_throughs * e[0] / speed;
+    let duration = setup.flow_throughs * extent[0] / speed;
+    resolved_scene::set_cfd_step(&mut scene, dt)?;
+    scene.time.end = duration;
+    let mut sim = resolved_scene::build_varied(&scene, &path)?;
     let dynamic = 0.5 * density * speed * speed * PI / 4.0 * diameter * diameter;
     let window = setup.window.max(1);
     let mut previous: Option<[f64; 3]> = None;
@@ -323,20 +359,24 @@ pub fn run_isolated_with(
     let mut time = 0.0;
     let mut converged = false;
     while time < duration {
-        let step_dt = dt.min(0.95 * fluid.stable_dt(fluid.numerics.cfl));
-        ib.step(&mut fluid, step_dt, particles)?;
+        let cfl_bound = sim
+            .fluid()
+            .map_or(f64::NAN, |f| f.stable_dt(f.numerics.cfl));
+        let step_dt = dt.min(0.95 * cfl_bound);
+        if let Some(dem) = sim.dem_mut() {
+            dem.set_time_step(proppant::dem::TimeStep::Fixed(step_dt))?;
+        }
+        sim.step()?;
         steps += 1;
         time += step_dt;
         if steps % window != 0 {
             continue;
         }
         // As run_to_steady: the largest component change over the force magnitude.
-        let f = ib.diagnostics[0].force;
-        let magnitude = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+        let f = resolved_scene::forces(&sim)?[0];
         log(steps, time, f[0] / dynamic);
         if let Some(p) = previous {
-            let change = (0..3).map(|d| (f[d] - p[d]).abs()).fold(0.0, f64::max);
-            last_change = change / magnitude.max(f64::MIN_POSITIVE);
+            last_change = resolved_scene::relative_change(&[f], &[p]);
         }
         previous = Some(f);
         if time >= duration / 3.0 && last_change < setup.tolerance {
@@ -344,12 +384,14 @@ pub fn run_isolated_with(
             break;
         }
     }
+    let cd = resolved_scene::forces(&sim)?[0][0] / dynamic;
+    let cells_total = sim.fluid().map_or(0, |f| f.grid.cells());
     Ok(IsolatedRun {
-        cd: ib.diagnostics[0].force[0] / dynamic,
+        cd,
         steps,
         converged,
         last_change,
-        cells: grid.cells(),
+        cells: cells_total,
         dt,
     })
 }
@@ -422,11 +464,7 @@ impl Benchmark for IbDragVerification {
             let start = std::time::Instant::now();
             let run = run_array_at(c, n, 40_000, [0.0; 3], 1.0, forcing)?;
             let wall = start.elapsed().as_secs_f64();
-            let tolerance = if (n - 10.0).abs() < 1e-9 {
-                TOLERANCE_AT_10
-            } else {
-                f64::INFINITY
-            };
+            let tolerance = TOLERANCE_ARRAY;
             out.measurements
                 .push(Measurement::relative(&case, "K", run.k, k_ref, tolerance).with_wall_s(wall));
             out.notes.push(format!(
@@ -460,11 +498,7 @@ impl Benchmark for IbDragVerification {
                 };
                 let run = run_isolated_with(setup, &mut |_, _, _| {})?;
                 let cd = run.cd;
-                let tolerance = if (n - 8.0).abs() < 1e-9 {
-                    TOLERANCE_ISOLATED_AT_8
-                } else {
-                    f64::INFINITY
-                };
+                let tolerance = TOLERANCE_ISOLATED;
                 out.measurements.push(
                     Measurement::relative(&case, "Cd", cd, cd_ref, tolerance)
                         .with_wall_s(start.elapsed().as_secs_f64()),
@@ -495,11 +529,7 @@ impl Benchmark for IbDragVerification {
                 progress.update(case, 0.85);
                 let start = std::time::Instant::now();
                 let run = run_free_array(0.064, n, [0.25; 3], 200_000)?;
-                let tolerance = if (n - 10.0).abs() < 1e-9 {
-                    TOLERANCE_AT_10
-                } else {
-                    f64::INFINITY
-                };
+                let tolerance = TOLERANCE_ARRAY;
                 out.measurements.push(
                     Measurement::relative(case, "K", run.k, 2.81, tolerance)
                         .with_wall_s(start.elapsed().as_secs_f64()),
@@ -526,11 +556,7 @@ impl Benchmark for IbDragVerification {
                     ..FULL_SIZE
                 };
                 let run = run_free_settling(setup, &mut |_, _| {})?;
-                let tolerance = if (n - 10.0).abs() < 1e-9 {
-                    TOLERANCE_FREE_SETTLING_AT_10
-                } else {
-                    f64::INFINITY
-                };
+                let tolerance = TOLERANCE_FREE_SETTLING;
                 out.measurements.push(
                     Measurement::relative(
                         case,
