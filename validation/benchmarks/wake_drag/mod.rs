@@ -10,13 +10,13 @@
 //! `validation/benchmarks/wake_drag/README.md`.
 
 use super::ib_drag_verification::Lateral;
+use crate::setups::resolved_scene::{self, SteadyStop};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
 use proppant::correlations::SingleSphereDrag;
-use proppant::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
-use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, InletProfile, ViscousScheme};
+use proppant::scene::schema::{FluidBoundary, InletProfile, ParticleBoundary};
 use proppant::Result;
 use std::f64::consts::PI;
 
@@ -66,14 +66,40 @@ const ISOLATED_CD_TOLERANCE_PCT: f64 = 3.0;
 /// Bar on the leading and trailing spheres' absolute Cd against the FEM table [%] (issue 17).
 const PAIR_CD_TOLERANCE_PCT: f64 = 5.0;
 
-/// Box geometry of a tier: (cross-section width, upstream, downstream) in diameters.
-fn geometry(tier: Tier) -> (f64, f64, f64) {
+/// The benchmark's folder: its scene files `isolated.toml` and `tandem.toml`.
+const FOLDER: &str = "wake_drag";
+
+/// A box (lengths in diameters): the cross-section side, inlet to the lead sphere's
+/// centre, last sphere's centre to the outlet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WakeBox {
+    pub width: f64,
+    pub upstream: f64,
+    pub downstream: f64,
+}
+
+/// The quick box (the scene files'): 5 d wide (blockage 3.1 %), 3 d up- and downstream.
+/// Measured at 8 cells/d, L/d = 2: the trailing ratio is 0.558 / 0.521 / 0.493 at
+/// 3 d / 4 d / 5 d (FEM 0.480, unbounded): the slip walls confine the wake, so a narrower
+/// quick box tests the walls, not the wake. The box study is in the README.
+pub const QUICK_BOX: WakeBox = WakeBox {
+    width: 5.0,
+    upstream: 3.0,
+    downstream: 3.0,
+};
+
+/// The seed's box (section 4.3.4): 12.5 d (5 mm) wide, 5 d upstream, 10 d downstream.
+pub const SEED_BOX: WakeBox = WakeBox {
+    width: 12.5,
+    upstream: 5.0,
+    downstream: 10.0,
+};
+
+/// Box of a tier.
+fn geometry(tier: Tier) -> WakeBox {
     match tier {
-        // 5 d: blockage 3.1 %. Measured at 8 cells/d, L/d = 2: the trailing ratio is
-        // 0.558 / 0.521 / 0.493 at 3 d / 4 d / 5 d (FEM 0.480, unbounded): the slip walls
-        // confine the wake, so a narrower quick box tests the walls, not the wake.
-        Tier::Quick => (5.0, 3.0, 3.0),
-        Tier::Full => (12.5, 5.0, 10.0),
+        Tier::Quick => QUICK_BOX,
+        Tier::Full => SEED_BOX,
     }
 }
 
@@ -102,60 +128,87 @@ pub fn drags_with(
     lateral: Lateral,
     max_steps: usize,
 ) -> Result<Vec<f64>> {
-    let (width, upstream, downstream) = geometry(tier);
+    drags_in(
+        geometry(tier),
+        cells,
+        spacing,
+        flow_throughs,
+        lateral,
+        max_steps,
+    )
+}
+
+/// As [`drags_with`] in the box given: the scene `isolated.toml` (no spacing) or
+/// `tandem.toml` varied to the box, cells per diameter and spacing, built and stepped
+/// through the scene driver to a steady state.
+pub fn drags_in(
+    wake_box: WakeBox,
+    cells: f64,
+    spacing: Option<f64>,
+    flow_throughs: f64,
+    lateral: Lateral,
+    max_steps: usize,
+) -> Result<Vec<f64>> {
+    let file = if spacing.is_some() {
+        "tandem.toml"
+    } else {
+        "isolated.toml"
+    };
+    let (mut scene, path) = resolved_scene::load(FOLDER, file)?;
     let h = DIAMETER / cells;
     let speed = REYNOLDS * VISCOSITY / (DENSITY * DIAMETER);
-    let length = (upstream + spacing.unwrap_or(0.0) + downstream) * DIAMETER;
+    let length = (wake_box.upstream + spacing.unwrap_or(0.0) + wake_box.downstream) * DIAMETER;
     let n = |l: f64| ((l / h).round() as usize).max(1);
-    let grid = Grid::new(
-        n(length),
-        n(width * DIAMETER),
-        n(width * DIAMETER),
-        h,
-        [0.0; 3],
-    )?;
-    let side = match lateral {
-        Lateral::Slip => FaceBc::Slip,
-        Lateral::Periodic => FaceBc::Periodic,
+    let cells_across = n(wake_box.width * DIAMETER);
+    let e = [
+        n(length) as f64 * h,
+        cells_across as f64 * h,
+        cells_across as f64 * h,
+    ];
+    scene.domain.size = e;
+    let (side, particle_side) = match lateral {
+        Lateral::Slip => (FluidBoundary::Slip, ParticleBoundary::Reflect),
+        Lateral::Periodic => (FluidBoundary::Periodic, ParticleBoundary::Periodic),
     };
-    let mut faces: [FaceBc; 6] = std::array::from_fn(|_| side.clone());
-    faces[0] = FaceBc::Inlet(InletProfile::Uniform(speed));
-    faces[1] = FaceBc::Outlet;
-    let mut fluid = FluidSolver::new(grid, Boundaries { faces }, DENSITY, VISCOSITY)?;
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
-    fluid.numerics.check_direct_solve = false;
-    fluid.set_velocity(|d, _| if d == 0 { speed } else { 0.0 });
-    let e = grid.extent();
-    let mut position = vec![[upstream * DIAMETER, 0.5 * e[1], 0.5 * e[2]]];
-    if let Some(s) = spacing {
-        position.push([(upstream + s) * DIAMETER, 0.5 * e[1], 0.5 * e[2]]);
+    scene.domain.particle_boundary = [ParticleBoundary::Reflect, particle_side, particle_side];
+    if let Some(f) = scene.fluid.as_mut() {
+        f.density = DENSITY;
+        f.viscosity = VISCOSITY;
+        f.cell_size = h;
+        f.initial_velocity = Some([speed, 0.0, 0.0]);
+        let b = &mut f.boundary;
+        b.x_min = FluidBoundary::Inlet {
+            profile: InletProfile::Uniform,
+            mean_velocity: speed,
+        };
+        for face in [&mut b.y_min, &mut b.y_max, &mut b.z_min, &mut b.z_max] {
+            *face = side.clone();
+        }
     }
-    let zero = vec![[0.0; 3]; position.len()];
-    let radius = vec![0.5 * DIAMETER; position.len()];
-    let mut ib = IbCoupling::new(&fluid);
-    ib.far_field_velocity = [speed, 0.0, 0.0];
-    // Half the initial CFL bound: the flow speeds up around the spheres.
-    let dt = 0.45 * fluid.stable_dt(0.5);
+    let mut position = vec![[wake_box.upstream * DIAMETER, 0.5 * e[1], 0.5 * e[2]]];
+    if let Some(s) = spacing {
+        position.push([(wake_box.upstream + s) * DIAMETER, 0.5 * e[1], 0.5 * e[2]]);
+    }
+    scene.particles[0].diameter = Some(DIAMETER);
+    scene.particles[0].positions = position;
+    // Half the initial CFL bound (the flow speeds up around the spheres) or of the
+    // explicit viscous bound h^2 / (16 nu), whichever is smaller.
+    let nu = VISCOSITY / DENSITY;
+    let dt = 0.45 * (0.5 * h / speed).min(proppant::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / nu);
     let max_steps = ((flow_throughs * e[0] / speed / dt).ceil() as usize).min(max_steps);
-    let result = run_to_steady(
-        &mut fluid,
-        &mut ib,
-        ParticleView {
-            position: &position,
-            velocity: &zero,
-            angular_velocity: &zero,
-            radius: &radius,
-        },
-        SteadyOptions {
-            dt,
+    resolved_scene::set_cfd_step(&mut scene, dt)?;
+    scene.time.end = max_steps as f64 * dt;
+    let mut sim = resolved_scene::build_varied(&scene, &path)?;
+    let result = resolved_scene::run_to_steady(
+        &mut sim,
+        SteadyStop {
             window: 25,
             tolerance: 1e-4,
             min_steps: max_steps / 2,
             max_steps,
         },
-        &mut |_| {},
     )?;
-    Ok(result.diagnostics.iter().map(|d| d.force[0]).collect())
+    Ok(result.forces.iter().map(|f| f[0]).collect())
 }
 
 impl Benchmark for WakeDrag {
