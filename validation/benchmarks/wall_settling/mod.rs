@@ -5,13 +5,15 @@
 //!   run to steady in a periodic (x, z) box with zero net flux whose aspect cancels the 2-D
 //!   dipole images ([`IMAGE_FREE_ASPECT`], half gap meshed); v_w/v_t = 3 pi mu d U / F
 //!   against Faxen's mid-plane series at the realised d/a ([`stokes_ratio`]), gated at 3 %
-//!   for d/a <= 0.4;
-//! - `re7 d/a=<v>` (full tier): the seed's free settling in the seed's closed box, against
-//!   Novotny's f_w for context.
+//!   for d/a <= 0.4 and 6 % to 0.5 (the series' own ~3 % error there), a diagnostic beyond;
+//!   seen from the sphere: the scene `stokes.toml` (fixed sphere, walls and far fluid at +U);
+//! - `re7 d/a=<v>` (full tier): the seed's free settling in the seed's closed box (the
+//!   scene `re7.toml`), against Novotny's f_w for context (a diagnostic).
 //!
 //! Set-up, references, bars, cost and the box and forcing studies:
 //! `validation/benchmarks/wall_settling/README.md`.
 
+use crate::setups::resolved_scene::{self, SteadyStop};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
@@ -19,66 +21,38 @@ use crate::{
 use proppant::correlations::{
     faxen_midplane_factor, novotny_wall_factor, terminal_velocity, SettlingSphere, SingleSphereDrag,
 };
-use proppant::coupling::resolved::{
-    run_to_steady, step_free_spheres, ForcingScheme, FreeSphere, FreeSphereBuffers, IbCoupling,
-    ParticleView, SteadyOptions,
-};
-use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
-use proppant::Result;
+use proppant::coupling::resolved::ForcingScheme;
+use proppant::scene::schema::{Coupling, FluidBoundary};
+use proppant::{Error, Result};
 use std::f64::consts::PI;
 
 const DIAMETER: f64 = 5.0e-4;
+/// The benchmark's folder: its scene files `stokes.toml` and `re7.toml`.
+const FOLDER: &str = "wall_settling";
+/// Bar (per cent) of the Stokes rows for realised d/a <= 0.4 (issue 7).
 const TOLERANCE_PCT: f64 = 3.0;
+/// Bar (per cent) for 0.4 < d/a <= 0.5: the 3 % of issue 7 plus the ~3 % by which Faxen's
+/// series departs from an independent FEM Stokes solution at d/a = 0.5
+/// (`reference-data/faxen_midplane_series_computed.csv`, header).
+const TOLERANCE_NEAR_WALL_PCT: f64 = 6.0;
 /// Lx / a of the Stokes box (Lz = IMAGE_FREE_ASPECT Lx = 1.1a), both tiers: within 0.1 % of
 /// Lx = 4.2-4.9a at 8 and 9.6 cells per diameter (box study in the README).
 pub const LATERAL_OVER_GAP: f64 = 2.1;
 /// run_to_steady tolerance of the Stokes runs (measured: 1e-4 against 2e-5 changes
 /// v_w/v_t by 0.03 % at d/a = 0.4, 8 cells per diameter, 0.05 % with the centre off-node).
 pub const STEADY_TOLERANCE: f64 = 1e-4;
-const QUICK_NOTE: &str = "Quick tier: Stokes limit, default quadratic and optional linear forcing, at d/a = 0.4 (gated) and 0.5 (reported: Faxen's \
+const QUICK_NOTE: &str = "Quick tier: Stokes limit, default quadratic and optional linear forcing, at d/a = 0.4 (gated at 3 %) and 0.5 (gated at 6 %: Faxen's \
      series is ~3 % off the exact value there; the gap rounds up to 9 and 10 half-gap cells at 8.8 \
      and 9.6 cells per diameter, so d/a = 0.489 and 0.48 there, compared at the realised value), \
      at 8, 8.8 and 9.6 cells per diameter (half gap 10, 11, 12 cells at d/a = 0.4: exactly 0.4), \
      box Lx = 2.1a, Lz = 1.1a (within 0.1 % of Lx = 4.2-4.9a; see validation/benchmarks/wall_settling/README.md \
      for the box study), half gap meshed. \
-     Mesh-independence proxy (not gated; the seed's x/d = 0.1 vs 0.05 is in the full tier): compare \
-     the x/d = 0.125 and 0.1042 rows. Full tier: d/a = 0.3-0.9 at x/d = 0.125, 0.1, 0.05 in \
+     The seed's mesh-independence pair (x/d = 0.1 vs 0.05) is in the full tier. Each case is the \
+     scene stokes.toml (the sphere fixed, the walls and far fluid moving at +U) varied and run \
+     through the scene driver. Full tier: d/a = 0.3-0.9 at x/d = 0.125, 0.1, 0.05 in \
      the same box, and the Re_p ~ 7 free-settling rows.";
 
 pub struct WallSettling;
-
-/// The slit box: gap `gap` along y (no-slip walls), `lx` along x, `lz` along z (slip or
-/// periodic). With `half`, only the lower half of the gap, `gap / 2` high, is meshed and its
-/// top face is a slip plane (the mid-plane symmetry of a sphere centred on it).
-fn slit_fluid(
-    cells: f64,
-    gap: f64,
-    lx: f64,
-    lz: f64,
-    viscosity: f64,
-    periodic: bool,
-    half: bool,
-) -> Result<FluidSolver> {
-    let h = DIAMETER / cells;
-    let n = |l: f64| ((l / h).round() as usize).max(1);
-    // The gap is rounded up to whole cells (to an even number with `half`), so the realised
-    // d/a never exceeds the nominal one.
-    let up = |l: f64| ((l / h - 1e-9).ceil() as usize).max(1);
-    let ny = if half { up(0.5 * gap) } else { up(gap) };
-    let grid = Grid::new(n(lx), ny, n(lz), h, [0.0; 3])?;
-    let side = if periodic {
-        FaceBc::Periodic
-    } else {
-        FaceBc::Slip
-    };
-    let mut faces: [FaceBc; 6] = std::array::from_fn(|_| side.clone());
-    faces[2] = FaceBc::NO_SLIP;
-    faces[3] = if half { FaceBc::Slip } else { FaceBc::NO_SLIP };
-    let mut fluid = FluidSolver::new(grid, Boundaries { faces }, 1000.0, viscosity)?;
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
-    fluid.numerics.check_direct_solve = false;
-    Ok(fluid)
-}
 
 /// Lz / Lx of the periodic (x, z) box for which the leading image error cancels (see
 /// [`stokes_ratio`]): the root of sum_{n >= 1} csch^2(pi n rho) = 1/6.
@@ -152,10 +126,10 @@ pub struct StokesRun {
 /// Lz / Lx = [`IMAGE_FREE_ASPECT`]. The other periodic term, the mean pressure gradient on
 /// the sphere's volume, is removed exactly (`ratio`).
 pub fn stokes_ratio(setup: StokesSetup) -> Result<StokesRun> {
-    let viscosity = 1.0;
     let h = DIAMETER / setup.cells;
     let gap = DIAMETER / setup.d_over_a;
-    // The realised gap (as slit_fluid rounds it), which the lateral box is scaled to.
+    // The realised gap (rounded up to whole cells, to an even number with `half`), which
+    // the lateral box is scaled to.
     let gap_cells = if setup.half {
         2.0 * (0.5 * gap / h - 1e-9).ceil()
     } else {
@@ -174,59 +148,62 @@ pub fn stokes_ratio(setup: StokesSetup) -> Result<StokesRun> {
         })
         .min_by(|a, b| aspect_error(*a).total_cmp(&aspect_error(*b)))
         .unwrap_or((nx_min, nx_min));
-    let mut fluid = slit_fluid(
-        setup.cells,
-        gap,
-        nx as f64 * h,
-        nz as f64 * h,
-        viscosity,
-        true,
-        setup.half,
-    )?;
-    let e = fluid.grid.extent();
+    let up = |l: f64| ((l / h - 1e-9).ceil() as usize).max(1);
+    let ny = if setup.half { up(0.5 * gap) } else { up(gap) };
+    let e = [nx as f64 * h, ny as f64 * h, nz as f64 * h];
     let gap_realised = if setup.half { 2.0 * e[1] } else { e[1] };
-    let speed = 1.0e-3;
-    let mut ib = IbCoupling::new(&fluid);
-    ib.forcing = setup.forcing;
+    // The scene file, seen from the sphere: the walls and the far fluid move at +U along
+    // z (the sphere moves at -U between walls at rest); zero net flux in the walls' frame
+    // is a net flux of U here.
+    let (mut scene, path) = resolved_scene::load(FOLDER, "stokes.toml")?;
+    let (density, viscosity, speed) = match &scene.fluid {
+        Some(f) => (
+            f.density,
+            f.viscosity,
+            f.mean_velocity.map_or(f64::NAN, |u| u[2]),
+        ),
+        None => return Err(Error::invalid("stokes.toml: [fluid]", "missing", "present")),
+    };
+    scene.domain.size = e;
+    if let Some(f) = scene.fluid.as_mut() {
+        f.cell_size = h;
+        f.boundary.y_max = if setup.half {
+            FluidBoundary::Slip
+        } else {
+            f.boundary.y_min.clone()
+        };
+    }
     let centre_y = if setup.half { e[1] } else { 0.5 * e[1] };
-    let position = [[
+    scene.particles[0].diameter = Some(DIAMETER);
+    scene.particles[0].positions = vec![[
         0.5 * e[0] + setup.node_offset[0] * h,
         centre_y,
         0.5 * e[2] + setup.node_offset[1] * h,
     ]];
-    let velocity = [[0.0, 0.0, -speed]];
-    let zero = [[0.0; 3]];
-    let radius = [0.5 * DIAMETER];
-    let particles = ParticleView {
-        position: &position,
-        velocity: &velocity,
-        angular_velocity: &zero,
-        radius: &radius,
-    };
-    // Zero net flux along z (sphere and fluid together).
-    fluid.set_mean_velocity_forcing(Some(MeanVelocityForcing {
-        axis: 2,
-        target: 0.0,
-    }))?;
-    fluid.set_velocity(|_, _| 0.0);
-    let dt = 0.95 * fluid.stable_dt(0.5);
-    let result = run_to_steady(
-        &mut fluid,
-        &mut ib,
-        particles,
-        SteadyOptions {
-            dt,
+    if let Coupling::Resolved { forcing, .. } = &mut scene.coupling {
+        *forcing = setup.forcing;
+    }
+    // 0.95 of the explicit viscous bound h^2 / (16 nu) (at Re = 5e-4 far below the CFL one).
+    let dt = 0.95 * proppant::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / (viscosity / density);
+    resolved_scene::set_cfd_step(&mut scene, dt)?;
+    scene.time.end = setup.max_steps as f64 * dt;
+    let mut sim = resolved_scene::build_varied(&scene, &path)?;
+    let result = resolved_scene::run_to_steady(
+        &mut sim,
+        SteadyStop {
             window: 50,
             tolerance: setup.tolerance,
             min_steps: 200,
             max_steps: setup.max_steps,
         },
-        &mut |_| {},
     )?;
-    // The sphere moves along -z: the drag on it points along +z; the half mesh holds half
-    // of the sphere (mirror symmetry about the mid-plane).
+    let fluid = sim
+        .fluid()
+        .ok_or_else(|| Error::Fault("the wall-settling scene has no fluid".into()))?;
+    // The fluid moves along +z past the sphere: the drag on it points along +z; the half
+    // mesh holds half of the sphere (mirror symmetry about the mid-plane).
     let share = if setup.half { 2.0 } else { 1.0 };
-    let force = share * result.diagnostics[0].force[2];
+    let force = share * result.forces[0][2];
     // The mean pressure gradient -rho G on the sphere's volume (the form of eq 3.34).
     let volume = PI / 6.0 * DIAMETER.powi(3);
     let gradient_force = fluid.density() * fluid.forcing_acceleration() * volume;
@@ -242,41 +219,61 @@ pub fn stokes_ratio(setup: StokesSetup) -> Result<StokesRun> {
         steps: result.steps,
         converged: result.converged,
         last_change: result.last_change,
-        cells_total: fluid.grid.nx * fluid.grid.ny * fluid.grid.nz,
+        cells_total: fluid.grid.cells(),
     })
 }
 
-/// Free settling from rest at the seed's Table 4.5 properties; returns (v_w, Re_p, steps).
+/// Free settling from rest at the seed's Table 4.5 properties in the seed's closed box
+/// (Table 4.6: slip on the x and z faces): the scene `re7.toml` varied to the gap and the
+/// cells per diameter, stepped through the scene driver until `settle_time` or until the
+/// sphere is 2 d above the floor; returns (v_w, Re_p, steps).
 pub fn re7_velocity(d_over_a: f64, cells: f64, settle_time: f64) -> Result<(f64, f64, usize)> {
-    let viscosity = 0.003;
+    let (mut scene, path) = resolved_scene::load(FOLDER, "re7.toml")?;
+    let (density, viscosity) = match &scene.fluid {
+        Some(f) => (f.density, f.viscosity),
+        None => return Err(Error::invalid("re7.toml: [fluid]", "missing", "present")),
+    };
+    let h = DIAMETER / cells;
     let gap = DIAMETER / d_over_a;
-    // The seed's closed box (Table 4.6: slip on the x and z faces).
-    let mut fluid = slit_fluid(cells, gap, 5.0e-3, 6.0e-3, viscosity, false, false)?;
-    let e = fluid.grid.extent();
-    let mut ib = IbCoupling::new(&fluid);
-    ib.gravity = [0.0, 0.0, -9.81];
-    let mut spheres = [FreeSphere {
-        position: [0.5 * e[0], 0.5 * e[1], e[2] - DIAMETER * 1.5],
-        velocity: [0.0; 3],
-        angular_velocity: [0.0; 3],
-        radius: 0.5 * DIAMETER,
-        density: 2600.0,
-    }];
-    let mut buffers = FreeSphereBuffers::default();
-    let mut time = 0.0;
+    let n = |l: f64| ((l / h).round() as usize).max(1);
+    // The gap is rounded up to whole cells, so the realised d/a never exceeds the nominal one.
+    let ny = ((gap / h - 1e-9).ceil() as usize).max(1);
+    let e = [n(5.0e-3) as f64 * h, ny as f64 * h, n(6.0e-3) as f64 * h];
+    scene.domain.size = e;
+    if let Some(f) = scene.fluid.as_mut() {
+        f.cell_size = h;
+    }
+    scene.particles[0].diameter = Some(DIAMETER);
+    scene.particles[0].positions = vec![[0.5 * e[0], 0.5 * e[1], e[2] - DIAMETER * 1.5]];
+    // The step: 0.3 h / |v| (|v| at least 1 mm/s) or 0.95 of the CFL bound at the current
+    // velocity and of the explicit viscous bound h^2 / (16 nu), whichever is smallest.
+    let viscous = proppant::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / (viscosity / density);
+    let first = (0.3 * h / 1e-3).min(0.95 * viscous);
+    resolved_scene::set_cfd_step(&mut scene, first)?;
+    scene.time.end = settle_time;
+    let mut sim = resolved_scene::build_varied(&scene, &path)?;
     let mut steps = 0;
-    while time < settle_time {
-        let u = spheres[0].velocity[2].abs().max(1e-3);
-        let dt = (0.3 * fluid.grid.h / u).min(0.95 * fluid.stable_dt(0.5));
-        step_free_spheres(&mut fluid, &mut ib, &mut spheres, &mut buffers, dt)?;
-        time += dt;
-        steps += 1;
-        if spheres[0].position[2] < 2.0 * DIAMETER {
+    while sim.time() < settle_time {
+        let (u, z) = sim.dem().map_or((f64::NAN, f64::NAN), |d| {
+            let p = d.particles();
+            (p.velocity[0][2].abs().max(1e-3), p.position[0][2])
+        });
+        if z < 2.0 * DIAMETER {
             break;
         }
+        let cfl = sim
+            .fluid()
+            .map_or(f64::NAN, |f| f.stable_dt(f.numerics.cfl));
+        let dt = (0.3 * h / u).min(0.95 * cfl.min(viscous));
+        if let Some(dem) = sim.dem_mut() {
+            dem.set_time_step(proppant::dem::TimeStep::Fixed(dt))?;
+        }
+        sim.step()?;
+        steps += 1;
     }
-    let v = -spheres[0].velocity[2];
-    Ok((v, 1000.0 * v * DIAMETER / viscosity, steps))
+    let v = -sim.dem().map_or(f64::NAN, |d| d.particles().velocity[0][2]);
+    // Re_p = rho_f v d / mu.
+    Ok((v, density * v * DIAMETER / viscosity, steps))
 }
 
 impl Benchmark for WallSettling {
@@ -287,11 +284,12 @@ impl Benchmark for WallSettling {
         "4.3.3, Fig 4.10, Tables 4.5-4.6"
     }
     fn description(&self) -> &'static str {
-        "A 0.5 mm sphere midway between two no-slip walls (gap a). Stokes limit: prescribed \
-         velocity at a frozen position, run to steady in a periodic (x, z) box with zero net \
+        "A 0.5 mm sphere midway between two no-slip walls (gap a). Stokes limit: the sphere \
+         fixed and the walls and far fluid moving past it at U (a sphere moving at -U between \
+         walls at rest, quasi-static), run to steady in a periodic (x, z) box with zero net \
          flux whose aspect Lz/Lx = 0.5235 cancels the 2-D dipole images (half gap meshed), \
          v_w/v_t = 3 pi mu d U / F against Faxen's mid-plane series (gated at 3 % for d/a <= \
-         0.4). Full tier: also free settling at the seed's properties (Re_p ~ 7) in the seed's \
+         0.4, 6 % to 0.5 where the series itself is ~3 % off). Full tier: also free settling at the seed's properties (Re_p ~ 7) in the seed's \
          closed box against Novotny's f_w for context."
     }
     fn references(&self) -> Vec<Reference> {
@@ -347,15 +345,21 @@ impl Benchmark for WallSettling {
                 max_steps: 400_000,
                 forcing,
             })?;
-            // Against Faxen's series at the realised d/a (the gap is whole cells).
+            // Against Faxen's series at the realised d/a (the gap is whole cells): 3 % up to
+            // d/a = 0.4; to 0.5 the series itself departs from an independent FEM Stokes
+            // solution by up to ~3 % (the reference file's header), so the bar there is
+            // 3 % + 3 %; beyond 0.5 the series is out of its range and the row is a
+            // diagnostic.
             let reference = faxen_midplane_factor(run.d_over_a.min(0.5))?;
-            let tolerance = if run.d_over_a <= 0.4 + 1e-12 {
-                TOLERANCE_PCT
+            let (metric, tolerance) = if run.d_over_a <= 0.4 + 1e-12 {
+                ("vw/vt", TOLERANCE_PCT)
+            } else if run.d_over_a <= 0.5 + 1e-12 {
+                ("vw/vt", TOLERANCE_NEAR_WALL_PCT)
             } else {
-                f64::INFINITY
+                ("diagnostic: vw/vt vs Faxen at d/a=0.5", f64::INFINITY)
             };
             out.measurements.push(
-                Measurement::relative(&case, "vw/vt", run.ratio, reference, tolerance)
+                Measurement::relative(&case, metric, run.ratio, reference, tolerance)
                     .with_wall_s(start.elapsed().as_secs_f64()),
             );
             out.notes.push(format!(
@@ -397,7 +401,7 @@ impl Benchmark for WallSettling {
                 let (v, re, steps) = re7_velocity(r, cells, 0.15)?;
                 let f_w = novotny_wall_factor(r, re)?;
                 out.measurements.push(
-                    Measurement::reported(&case, "vw/vt", v / v_t, f_w)
+                    Measurement::reported(&case, "diagnostic: vw/vt vs Novotny f_w", v / v_t, f_w)
                         .with_wall_s(start.elapsed().as_secs_f64()),
                 );
                 out.notes.push(format!(
