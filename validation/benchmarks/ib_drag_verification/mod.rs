@@ -317,11 +317,9 @@ pub fn run_isolated_with(
         Lateral::Slip => FluidBoundary::Slip,
         Lateral::Periodic => FluidBoundary::Periodic,
     };
-    let particle_side = match setup.lateral {
-        Lateral::Slip => ParticleBoundary::Reflect,
-        Lateral::Periodic => ParticleBoundary::Periodic,
-    };
-    scene.domain.particle_boundary = [ParticleBoundary::Reflect, particle_side, particle_side];
+    // The sphere is fixed: its particle boundary does not matter ("reflect": the DEM
+    // refuses a periodic axis shorter than 3 (d + skin)).
+    scene.domain.particle_boundary = [ParticleBoundary::Reflect; 3];
     if let Some(f) = scene.fluid.as_mut() {
         f.cell_size = h;
         f.initial_velocity = Some([speed, 0.0, 0.0]);

@@ -6,7 +6,11 @@
 //! solution at Re = 54 (`reference-data/tandem_spheres_drag_ratio_Re54_computed.csv`, a
 //! COMPUTED reference); beside it the absolute drag coefficients of the isolated, leading and
 //! trailing spheres against the FEM (`cd-isolated`, `cd-lead`, `cd-trail`), and the seed's
-//! normalisation by the Dalla Valle drag (eqs 1.2-1.4), metric `drag-ratio-dallavalle`. Set-up, references, bars, cost and the measurements:
+//! normalisation by the Dalla Valle drag (eqs 1.2-1.4), metric `drag-ratio-dallavalle`; and
+//! the box study of the isolated sphere (`box W=<w>d isolated`, a diagnostic). Each run is
+//! the scene `isolated.toml` or `tandem.toml` varied by [`drags_in`] and stepped through the
+//! scene driver ([`crate::setups::resolved_scene`]). Set-up, references, bars, cost and the
+//! measurements:
 //! `validation/benchmarks/wake_drag/README.md`.
 
 use super::ib_drag_verification::Lateral;
@@ -60,6 +64,15 @@ pub fn absolute_references() -> Vec<(f64, f64, f64, f64)> {
         })
         .collect()
 }
+
+/// The spacings L/d of the quick tier (two of the table's, issue 17).
+const QUICK_SPACINGS: [f64; 2] = [2.0, 3.0];
+/// The spacings L/d of the full tier (issue 17: the table's 1.5, 2, 3, 5).
+const FULL_SPACINGS: [f64; 4] = [1.5, 2.0, 3.0, 5.0];
+/// Box-study widths (in d) beside the tier's own box, at the quick box's lengths and 8
+/// cells/d (issue 17: 3, 4, 5, 8, 12.5 d; the wide ones in the full tier only).
+const QUICK_BOX_STUDY: [f64; 2] = [3.0, 4.0];
+const FULL_BOX_STUDY: [f64; 5] = [3.0, 4.0, 5.0, 8.0, 12.5];
 
 /// Bar on the isolated sphere's absolute Cd against the unbounded FEM value [%] (issue 17).
 const ISOLATED_CD_TOLERANCE_PCT: f64 = 3.0;
@@ -166,11 +179,13 @@ pub fn drags_in(
         cells_across as f64 * h,
     ];
     scene.domain.size = e;
-    let (side, particle_side) = match lateral {
-        Lateral::Slip => (FluidBoundary::Slip, ParticleBoundary::Reflect),
-        Lateral::Periodic => (FluidBoundary::Periodic, ParticleBoundary::Periodic),
+    let side = match lateral {
+        Lateral::Slip => FluidBoundary::Slip,
+        Lateral::Periodic => FluidBoundary::Periodic,
     };
-    scene.domain.particle_boundary = [ParticleBoundary::Reflect, particle_side, particle_side];
+    // The spheres are fixed: their particle boundary does not matter ("reflect": the DEM
+    // refuses a periodic axis shorter than 3 (d + skin), e.g. the 3 d and 4 d boxes).
+    scene.domain.particle_boundary = [ParticleBoundary::Reflect; 3];
     if let Some(f) = scene.fluid.as_mut() {
         f.density = DENSITY;
         f.viscosity = VISCOSITY;
@@ -251,8 +266,14 @@ impl Benchmark for WakeDrag {
             Tier::Full => 3.0,
         };
         let spacings: Vec<(f64, f64)> = match tier {
-            Tier::Quick => references().into_iter().filter(|r| r.0 == 2.0).collect(),
-            Tier::Full => references().into_iter().filter(|r| r.0 <= 10.0).collect(),
+            Tier::Quick => references()
+                .into_iter()
+                .filter(|r| QUICK_SPACINGS.contains(&r.0))
+                .collect(),
+            Tier::Full => references()
+                .into_iter()
+                .filter(|r| FULL_SPACINGS.contains(&r.0))
+                .collect(),
         };
         progress.update("isolated", 0.0);
         let start = std::time::Instant::now();
@@ -342,13 +363,46 @@ impl Benchmark for WakeDrag {
                 ratio
             ));
         }
+        // The box study (issue 17): the isolated sphere's Cd in the quick box's lengths
+        // (3 d up- and downstream) at other widths, 8 cells/d only; a diagnostic (the
+        // isolated row above is the gated one), the box effect in the README.
+        if (cells - 8.0).abs() < 1e-9 {
+            let widths: &[f64] = match tier {
+                Tier::Quick => &QUICK_BOX_STUDY,
+                Tier::Full => &FULL_BOX_STUDY,
+            };
+            for &width in widths {
+                let case = format!("box W={width}d isolated");
+                progress.update(&case, 0.95);
+                let start = std::time::Instant::now();
+                let wake_box = WakeBox { width, ..QUICK_BOX };
+                let drag = drags_in(
+                    wake_box,
+                    cells,
+                    None,
+                    flow_throughs,
+                    Lateral::Periodic,
+                    usize::MAX,
+                )?[0];
+                out.measurements.push(
+                    Measurement::reported(
+                        &case,
+                        "diagnostic: cd-isolated box study",
+                        drag / dynamic_force,
+                        fem_isolated,
+                    )
+                    .with_wall_s(start.elapsed().as_secs_f64()),
+                );
+            }
+        }
         if tier == Tier::Quick {
             out.notes.push(
-                "Quick tier: one spacing (L/d = 2) at the coarsest allowed mesh (8 cells per \
-                 diameter) and at 10, both gated, a 5 d x 5 d cross-section (blockage 3.1 %, shared by the isolated run; \
-                 the ratio is 0.558 at 3 d and 0.521 at 4 d: wall confinement of the wake), \
-                 3 d up- and downstream, 1.5 flow-through times; the seed's 5 mm section and \
-                 L/d = 1.5-10 at three meshes are the full tier."
+                "Quick tier: two spacings (L/d = 2 and 3) at the coarsest allowed mesh (8 cells \
+                 per diameter) and at 10, all gated, a 5 d x 5 d cross-section (blockage 3.1 %, \
+                 shared by the isolated run), 3 d up- and downstream, 1.5 flow-through times; \
+                 the box study (isolated Cd at widths 3 and 4 d here, 8 and 12.5 d in the full \
+                 tier) is a diagnostic; the seed's 5 mm section and L/d = 1.5, 2, 3, 5 at three \
+                 meshes are the full tier."
                     .to_string(),
             );
         }
