@@ -60,16 +60,8 @@ pub fn place_group(
             [0, 1, 2].map(|a| domain.origin[a] + domain.size[a]),
         ),
     };
-    let r_max = 0.5 * d_max;
-    for a in 0..3 {
-        if hi[a] - lo[a] < 2.0 * r_max {
-            return Err(Error::invalid(
-                field("region"),
-                format!("{lo:?} .. {hi:?}"),
-                format!("at least the largest diameter {d_max} m along every axis"),
-            ));
-        }
-    }
+    // Explicit centres are validated inside the domain; the particles may be larger than
+    // the domain is thick (e.g. a sphere on a symmetry plane of a half-gap mesh).
     if group.placement == Placement::Explicit {
         return Ok(group
             .positions
@@ -79,6 +71,16 @@ pub fn place_group(
                 radius: draw_radius(&mut rng),
             })
             .collect());
+    }
+    let r_max = 0.5 * d_max;
+    for a in 0..3 {
+        if hi[a] - lo[a] < 2.0 * r_max {
+            return Err(Error::invalid(
+                field("region"),
+                format!("{lo:?} .. {hi:?}"),
+                format!("at least the largest diameter {d_max} m along every axis"),
+            ));
+        }
     }
     let region_volume: f64 = (0..3).map(|a| hi[a] - lo[a]).product();
     // mean sphere volume: pi/6 E[d^3], E[d^3] = (b^4 - a^4) / (4 (b - a)) for d uniform on [a, b]

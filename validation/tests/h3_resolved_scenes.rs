@@ -55,3 +55,17 @@ fn the_array_scene_file_is_the_base_case_of_the_benchmark() {
         "file {k_file} benchmark {k_benchmark}"
     );
 }
+
+#[test]
+fn a_sphere_thicker_than_its_half_gap_mesh_builds() {
+    // wall-settling at d/a = 0.9 meshes a half gap thinner than the sphere (the sphere on
+    // the mid-plane slip face): explicit centres inside the domain are enough.
+    let (mut scene, path) = resolved_scene::load("wall_settling", "stokes.toml").unwrap();
+    scene.domain.size[1] = 2.5e-4;
+    scene.particles[0].positions[0][1] = 2.5e-4;
+    let sim = resolved_scene::build_varied(&scene, &path).unwrap();
+    assert_eq!(sim.dem().unwrap().particles().len(), 1);
+    // a centre outside the domain is still refused
+    scene.particles[0].positions[0][1] = 3.0e-4;
+    assert!(resolved_scene::build_varied(&scene, &path).is_err());
+}
