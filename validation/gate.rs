@@ -485,6 +485,44 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     },
     KnownFailure {
         tier: Tier::Quick,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.125 linear",
+        resolution: "x/d=0.125",
+        metric: "K",
+        measured_error: 8.49,
+        ceiling: 9.3,
+        reason: "the LINEAR IB forcing option at 8 cells/d (bar 3 %, issue 17): 8.5 % high at \
+                 solid fraction 0.125; the linear profile on the covered first-layer faces \
+                 leaves faces 0.5-1 h from the surface free, so the body acts larger (study in \
+                 the README). The default quadratic forcing passes (+0.7 %)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.216 linear",
+        resolution: "x/d=0.125",
+        metric: "K",
+        measured_error: 12.72,
+        ceiling: 13.9,
+        reason: "the LINEAR IB forcing option at 8 cells/d (bar 3 %, issue 17): 12.7 % high at \
+                 solid fraction 0.216 (as c = 0.125: the body acts larger). The default \
+                 quadratic forcing passes (+0.2 %)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.125 linear",
+        resolution: "x/d=0.0833",
+        metric: "K",
+        measured_error: 4.61,
+        ceiling: 5.0,
+        reason: "the LINEAR IB forcing option at 12 cells/d (bar 3 %, issue 17): 4.6 % high at \
+                 solid fraction 0.125 (its error depends on where the surface cuts the grid, \
+                 +1 to +7 % over sub-cell positions at 8-12 cells/d). The default quadratic \
+                 forcing passes (+0.3 %)",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
         benchmark: "wall-settling",
         case: "stokes d/a=0.4 linear",
         resolution: "x/d=0.1136",
@@ -503,7 +541,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "cd-isolated",
         measured_error: 11.08,
         ceiling: 12.1,
-        reason: "the isolated sphere in the quick box (5 d x 5 d slip-walled cross-section, 3 d up- and downstream): Cd 1.678 at 8 and 1.635 at 10 cells/d against the unbounded FEM 1.5105 (bar 3 %); box confinement plus the diffuse interface (in the seed's 12.5 d box at 8 cells/d: 1.5962, +5.7 %; issue 26); falls with refinement",
+        reason: "the isolated sphere in the quick box (5 d x 5 d, periodic = slip sides, 3 d up- and downstream) against the unbounded FEM 1.5105 (bar 3 %): box confinement plus the diffuse interface. Box study at 8 cells/d (3 d up/down): Cd 1.885, 1.729, 1.678, 1.644, 1.639 at widths 3, 4, 5, 8, 12.5 d, so the 5 d width adds +2.4 % over 12.5 d, and the 3 d up- and downstream lengths +1.3 % (5 d width) to +2.7 % (12.5 d) over the seed's 5 d and 10 d: the quick box is +5.1 % over the seed's box (1.5967); in the seed's box at 8 cells/d the IB alone is +5.7 % (issue 26), so no box meets 3 % at 8 cells/d; falls with refinement",
     },
     KnownFailure {
         tier: Tier::Quick,
@@ -513,7 +551,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "cd-isolated",
         measured_error: 8.27,
         ceiling: 9.0,
-        reason: "the isolated sphere in the quick box (5 d x 5 d slip-walled cross-section, 3 d up- and downstream): Cd 1.678 at 8 and 1.635 at 10 cells/d against the unbounded FEM 1.5105 (bar 3 %); box confinement plus the diffuse interface (in the seed's 12.5 d box at 8 cells/d: 1.5962, +5.7 %; issue 26); falls with refinement",
+        reason: "the isolated sphere in the quick box (5 d x 5 d, periodic = slip sides, 3 d up- and downstream) against the unbounded FEM 1.5105 (bar 3 %): box confinement plus the diffuse interface. Box study at 8 cells/d (3 d up/down): Cd 1.885, 1.729, 1.678, 1.644, 1.639 at widths 3, 4, 5, 8, 12.5 d, so the 5 d width adds +2.4 % over 12.5 d, and the 3 d up- and downstream lengths +1.3 % (5 d width) to +2.7 % (12.5 d) over the seed's 5 d and 10 d: the quick box is +5.1 % over the seed's box (1.5967); in the seed's box at 8 cells/d the IB alone is +5.7 % (issue 26), so no box meets 3 % at 8 cells/d; falls with refinement",
     },
     KnownFailure {
         tier: Tier::Quick,
@@ -523,7 +561,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "cd-lead",
         measured_error: 12.62,
         ceiling: 13.8,
-        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0 % at 8 and 5.1 % at 10 cells/d): absolute Cd 9.9-14.4 % above the FEM table (bar 5 %); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
         tier: Tier::Quick,
@@ -533,7 +571,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "cd-trail",
         measured_error: 14.42,
         ceiling: 15.8,
-        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0 % at 8 and 5.1 % at 10 cells/d): absolute Cd 9.9-14.4 % above the FEM table (bar 5 %); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
         tier: Tier::Quick,
@@ -543,7 +581,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "drag-ratio-dallavalle",
         measured_error: 14.42,
         ceiling: 15.8,
-        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0 % at 8 and 5.1 % at 10 cells/d): absolute Cd 9.9-14.4 % above the FEM table (bar 5 %); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
         tier: Tier::Quick,
@@ -553,7 +591,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "cd-lead",
         measured_error: 9.87,
         ceiling: 10.8,
-        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0 % at 8 and 5.1 % at 10 cells/d): absolute Cd 9.9-14.4 % above the FEM table (bar 5 %); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
         tier: Tier::Quick,
@@ -563,7 +601,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "cd-trail",
         measured_error: 13.82,
         ceiling: 15.2,
-        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0 % at 8 and 5.1 % at 10 cells/d): absolute Cd 9.9-14.4 % above the FEM table (bar 5 %); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
         tier: Tier::Quick,
@@ -573,7 +611,67 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         metric: "drag-ratio-dallavalle",
         measured_error: 13.82,
         ceiling: 15.2,
-        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0 % at 8 and 5.1 % at 10 cells/d): absolute Cd 9.9-14.4 % above the FEM table (bar 5 %); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "wake-drag",
+        case: "L/d=3",
+        resolution: "x/d=0.125",
+        metric: "cd-lead",
+        measured_error: 12.77,
+        ceiling: 14.0,
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "wake-drag",
+        case: "L/d=3",
+        resolution: "x/d=0.125",
+        metric: "cd-trail",
+        measured_error: 14.47,
+        ceiling: 15.9,
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "wake-drag",
+        case: "L/d=3",
+        resolution: "x/d=0.125",
+        metric: "drag-ratio-dallavalle",
+        measured_error: 14.47,
+        ceiling: 15.9,
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "wake-drag",
+        case: "L/d=3",
+        resolution: "x/d=0.1",
+        metric: "cd-lead",
+        measured_error: 10.01,
+        ceiling: 11.0,
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "wake-drag",
+        case: "L/d=3",
+        resolution: "x/d=0.1",
+        metric: "cd-trail",
+        measured_error: 13.56,
+        ceiling: 14.9,
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
+    },
+    KnownFailure {
+        tier: Tier::Quick,
+        benchmark: "wake-drag",
+        case: "L/d=3",
+        resolution: "x/d=0.1",
+        metric: "drag-ratio-dallavalle",
+        measured_error: 13.56,
+        ceiling: 14.9,
+        reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
 ];
 

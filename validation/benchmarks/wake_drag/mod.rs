@@ -6,17 +6,21 @@
 //! solution at Re = 54 (`reference-data/tandem_spheres_drag_ratio_Re54_computed.csv`, a
 //! COMPUTED reference); beside it the absolute drag coefficients of the isolated, leading and
 //! trailing spheres against the FEM (`cd-isolated`, `cd-lead`, `cd-trail`), and the seed's
-//! normalisation by the Dalla Valle drag (eqs 1.2-1.4), metric `drag-ratio-dallavalle`. Set-up, references, bars, cost and the measurements:
+//! normalisation by the Dalla Valle drag (eqs 1.2-1.4), metric `drag-ratio-dallavalle`; and
+//! the box study of the isolated sphere (`box W=<w>d isolated`, a diagnostic). Each run is
+//! the scene `isolated.toml` or `tandem.toml` varied by [`drags_in`] and stepped through the
+//! scene driver ([`crate::setups::resolved_scene`]). Set-up, references, bars, cost and the
+//! measurements:
 //! `validation/benchmarks/wake_drag/README.md`.
 
 use super::ib_drag_verification::Lateral;
+use crate::setups::resolved_scene::{self, SteadyStop};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
 use proppant::correlations::SingleSphereDrag;
-use proppant::coupling::resolved::{run_to_steady, IbCoupling, ParticleView, SteadyOptions};
-use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, InletProfile, ViscousScheme};
+use proppant::scene::schema::{FluidBoundary, InletProfile, ParticleBoundary};
 use proppant::Result;
 use std::f64::consts::PI;
 
@@ -61,19 +65,54 @@ pub fn absolute_references() -> Vec<(f64, f64, f64, f64)> {
         .collect()
 }
 
+/// The spacings L/d of the quick tier (two of the table's, issue 17).
+const QUICK_SPACINGS: [f64; 2] = [2.0, 3.0];
+/// The spacings L/d of the full tier (issue 17: the table's 1.5, 2, 3, 5).
+const FULL_SPACINGS: [f64; 4] = [1.5, 2.0, 3.0, 5.0];
+/// Box-study widths (in d) beside the tier's own box, at the quick box's lengths and 8
+/// cells/d (issue 17: 3, 4, 5, 8, 12.5 d; the wide ones in the full tier only).
+const QUICK_BOX_STUDY: [f64; 2] = [3.0, 4.0];
+const FULL_BOX_STUDY: [f64; 5] = [3.0, 4.0, 5.0, 8.0, 12.5];
+
 /// Bar on the isolated sphere's absolute Cd against the unbounded FEM value [%] (issue 17).
 const ISOLATED_CD_TOLERANCE_PCT: f64 = 3.0;
 /// Bar on the leading and trailing spheres' absolute Cd against the FEM table [%] (issue 17).
 const PAIR_CD_TOLERANCE_PCT: f64 = 5.0;
 
-/// Box geometry of a tier: (cross-section width, upstream, downstream) in diameters.
-fn geometry(tier: Tier) -> (f64, f64, f64) {
+/// The benchmark's folder: its scene files `isolated.toml` and `tandem.toml`.
+const FOLDER: &str = "wake_drag";
+
+/// A box (lengths in diameters): the cross-section side, inlet to the lead sphere's
+/// centre, last sphere's centre to the outlet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WakeBox {
+    pub width: f64,
+    pub upstream: f64,
+    pub downstream: f64,
+}
+
+/// The quick box (the scene files'): 5 d wide (blockage 3.1 %), 3 d up- and downstream.
+/// Measured at 8 cells/d, L/d = 2: the trailing ratio is 0.558 / 0.521 / 0.493 at
+/// 3 d / 4 d / 5 d (FEM 0.480, unbounded): the slip walls confine the wake, so a narrower
+/// quick box tests the walls, not the wake. The box study is in the README.
+pub const QUICK_BOX: WakeBox = WakeBox {
+    width: 5.0,
+    upstream: 3.0,
+    downstream: 3.0,
+};
+
+/// The seed's box (section 4.3.4): 12.5 d (5 mm) wide, 5 d upstream, 10 d downstream.
+pub const SEED_BOX: WakeBox = WakeBox {
+    width: 12.5,
+    upstream: 5.0,
+    downstream: 10.0,
+};
+
+/// Box of a tier.
+fn geometry(tier: Tier) -> WakeBox {
     match tier {
-        // 5 d: blockage 3.1 %. Measured at 8 cells/d, L/d = 2: the trailing ratio is
-        // 0.558 / 0.521 / 0.493 at 3 d / 4 d / 5 d (FEM 0.480, unbounded): the slip walls
-        // confine the wake, so a narrower quick box tests the walls, not the wake.
-        Tier::Quick => (5.0, 3.0, 3.0),
-        Tier::Full => (12.5, 5.0, 10.0),
+        Tier::Quick => QUICK_BOX,
+        Tier::Full => SEED_BOX,
     }
 }
 
@@ -102,60 +141,89 @@ pub fn drags_with(
     lateral: Lateral,
     max_steps: usize,
 ) -> Result<Vec<f64>> {
-    let (width, upstream, downstream) = geometry(tier);
+    drags_in(
+        geometry(tier),
+        cells,
+        spacing,
+        flow_throughs,
+        lateral,
+        max_steps,
+    )
+}
+
+/// As [`drags_with`] in the box given: the scene `isolated.toml` (no spacing) or
+/// `tandem.toml` varied to the box, cells per diameter and spacing, built and stepped
+/// through the scene driver to a steady state.
+pub fn drags_in(
+    wake_box: WakeBox,
+    cells: f64,
+    spacing: Option<f64>,
+    flow_throughs: f64,
+    lateral: Lateral,
+    max_steps: usize,
+) -> Result<Vec<f64>> {
+    let file = if spacing.is_some() {
+        "tandem.toml"
+    } else {
+        "isolated.toml"
+    };
+    let (mut scene, path) = resolved_scene::load(FOLDER, file)?;
     let h = DIAMETER / cells;
     let speed = REYNOLDS * VISCOSITY / (DENSITY * DIAMETER);
-    let length = (upstream + spacing.unwrap_or(0.0) + downstream) * DIAMETER;
+    let length = (wake_box.upstream + spacing.unwrap_or(0.0) + wake_box.downstream) * DIAMETER;
     let n = |l: f64| ((l / h).round() as usize).max(1);
-    let grid = Grid::new(
-        n(length),
-        n(width * DIAMETER),
-        n(width * DIAMETER),
-        h,
-        [0.0; 3],
-    )?;
+    let cells_across = n(wake_box.width * DIAMETER);
+    let e = [
+        n(length) as f64 * h,
+        cells_across as f64 * h,
+        cells_across as f64 * h,
+    ];
+    scene.domain.size = e;
     let side = match lateral {
-        Lateral::Slip => FaceBc::Slip,
-        Lateral::Periodic => FaceBc::Periodic,
+        Lateral::Slip => FluidBoundary::Slip,
+        Lateral::Periodic => FluidBoundary::Periodic,
     };
-    let mut faces: [FaceBc; 6] = std::array::from_fn(|_| side.clone());
-    faces[0] = FaceBc::Inlet(InletProfile::Uniform(speed));
-    faces[1] = FaceBc::Outlet;
-    let mut fluid = FluidSolver::new(grid, Boundaries { faces }, DENSITY, VISCOSITY)?;
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
-    fluid.numerics.check_direct_solve = false;
-    fluid.set_velocity(|d, _| if d == 0 { speed } else { 0.0 });
-    let e = grid.extent();
-    let mut position = vec![[upstream * DIAMETER, 0.5 * e[1], 0.5 * e[2]]];
-    if let Some(s) = spacing {
-        position.push([(upstream + s) * DIAMETER, 0.5 * e[1], 0.5 * e[2]]);
+    // The spheres are fixed: their particle boundary does not matter ("reflect": the DEM
+    // refuses a periodic axis shorter than 3 (d + skin), e.g. the 3 d and 4 d boxes).
+    scene.domain.particle_boundary = [ParticleBoundary::Reflect; 3];
+    if let Some(f) = scene.fluid.as_mut() {
+        f.density = DENSITY;
+        f.viscosity = VISCOSITY;
+        f.cell_size = h;
+        f.initial_velocity = Some([speed, 0.0, 0.0]);
+        let b = &mut f.boundary;
+        b.x_min = FluidBoundary::Inlet {
+            profile: InletProfile::Uniform,
+            mean_velocity: speed,
+        };
+        for face in [&mut b.y_min, &mut b.y_max, &mut b.z_min, &mut b.z_max] {
+            *face = side.clone();
+        }
     }
-    let zero = vec![[0.0; 3]; position.len()];
-    let radius = vec![0.5 * DIAMETER; position.len()];
-    let mut ib = IbCoupling::new(&fluid);
-    ib.far_field_velocity = [speed, 0.0, 0.0];
-    // Half the initial CFL bound: the flow speeds up around the spheres.
-    let dt = 0.45 * fluid.stable_dt(0.5);
+    let mut position = vec![[wake_box.upstream * DIAMETER, 0.5 * e[1], 0.5 * e[2]]];
+    if let Some(s) = spacing {
+        position.push([(wake_box.upstream + s) * DIAMETER, 0.5 * e[1], 0.5 * e[2]]);
+    }
+    scene.particles[0].diameter = Some(DIAMETER);
+    scene.particles[0].positions = position;
+    // Half the initial CFL bound (the flow speeds up around the spheres) or of the
+    // explicit viscous bound h^2 / (16 nu), whichever is smaller.
+    let nu = VISCOSITY / DENSITY;
+    let dt = 0.45 * (0.5 * h / speed).min(proppant::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / nu);
     let max_steps = ((flow_throughs * e[0] / speed / dt).ceil() as usize).min(max_steps);
-    let result = run_to_steady(
-        &mut fluid,
-        &mut ib,
-        ParticleView {
-            position: &position,
-            velocity: &zero,
-            angular_velocity: &zero,
-            radius: &radius,
-        },
-        SteadyOptions {
-            dt,
+    resolved_scene::set_cfd_step(&mut scene, dt)?;
+    scene.time.end = max_steps as f64 * dt;
+    let mut sim = resolved_scene::build_varied(&scene, &path)?;
+    let result = resolved_scene::run_to_steady(
+        &mut sim,
+        SteadyStop {
             window: 25,
             tolerance: 1e-4,
             min_steps: max_steps / 2,
             max_steps,
         },
-        &mut |_| {},
     )?;
-    Ok(result.diagnostics.iter().map(|d| d.force[0]).collect())
+    Ok(result.forces.iter().map(|f| f[0]).collect())
 }
 
 impl Benchmark for WakeDrag {
@@ -198,8 +266,14 @@ impl Benchmark for WakeDrag {
             Tier::Full => 3.0,
         };
         let spacings: Vec<(f64, f64)> = match tier {
-            Tier::Quick => references().into_iter().filter(|r| r.0 == 2.0).collect(),
-            Tier::Full => references().into_iter().filter(|r| r.0 <= 10.0).collect(),
+            Tier::Quick => references()
+                .into_iter()
+                .filter(|r| QUICK_SPACINGS.contains(&r.0))
+                .collect(),
+            Tier::Full => references()
+                .into_iter()
+                .filter(|r| FULL_SPACINGS.contains(&r.0))
+                .collect(),
         };
         progress.update("isolated", 0.0);
         let start = std::time::Instant::now();
@@ -289,13 +363,46 @@ impl Benchmark for WakeDrag {
                 ratio
             ));
         }
+        // The box study (issue 17): the isolated sphere's Cd in the quick box's lengths
+        // (3 d up- and downstream) at other widths, 8 cells/d only; a diagnostic (the
+        // isolated row above is the gated one), the box effect in the README.
+        if (cells - 8.0).abs() < 1e-9 {
+            let widths: &[f64] = match tier {
+                Tier::Quick => &QUICK_BOX_STUDY,
+                Tier::Full => &FULL_BOX_STUDY,
+            };
+            for &width in widths {
+                let case = format!("box W={width}d isolated");
+                progress.update(&case, 0.95);
+                let start = std::time::Instant::now();
+                let wake_box = WakeBox { width, ..QUICK_BOX };
+                let drag = drags_in(
+                    wake_box,
+                    cells,
+                    None,
+                    flow_throughs,
+                    Lateral::Periodic,
+                    usize::MAX,
+                )?[0];
+                out.measurements.push(
+                    Measurement::reported(
+                        &case,
+                        "diagnostic: cd-isolated box study",
+                        drag / dynamic_force,
+                        fem_isolated,
+                    )
+                    .with_wall_s(start.elapsed().as_secs_f64()),
+                );
+            }
+        }
         if tier == Tier::Quick {
             out.notes.push(
-                "Quick tier: one spacing (L/d = 2) at the coarsest allowed mesh (8 cells per \
-                 diameter) and at 10, both gated, a 5 d x 5 d cross-section (blockage 3.1 %, shared by the isolated run; \
-                 the ratio is 0.558 at 3 d and 0.521 at 4 d: wall confinement of the wake), \
-                 3 d up- and downstream, 1.5 flow-through times; the seed's 5 mm section and \
-                 L/d = 1.5-10 at three meshes are the full tier."
+                "Quick tier: two spacings (L/d = 2 and 3) at the coarsest allowed mesh (8 cells \
+                 per diameter) and at 10, all gated, a 5 d x 5 d cross-section (blockage 3.1 %, \
+                 shared by the isolated run), 3 d up- and downstream, 1.5 flow-through times; \
+                 the box study (isolated Cd at widths 3 and 4 d here, 8 and 12.5 d in the full \
+                 tier) is a diagnostic; the seed's 5 mm section and L/d = 1.5, 2, 3, 5 at three \
+                 meshes are the full tier."
                     .to_string(),
             );
         }
