@@ -1,8 +1,19 @@
 //! Plot descriptions a benchmark hands to the report writer, and their SVG
 //! rendering with plotters (SVG backend only: no fonts or C libraries needed).
+//!
+//! Every axis carries tick positions chosen here ([`axis_ticks`]: decades, then
+//! 1-2-5 x 10^k, then 1..9 x 10^k, then evenly spaced values), so each axis has at
+//! least three numeric labels whatever its range. Legends are drawn in a column
+//! beside the plotting area, never over the data. The points of each panel are
+//! wrapped in `<g class="plot-data" data-area="x0 y0 x1 y1">` (the plotting area in
+//! pixels), so a checker can verify that every plotted point lies inside its panel.
 
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -87,6 +98,60 @@ impl Figure {
     }
 }
 
+/// One point of an accuracy-cost series: a row's error against the wall time of its run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostPoint {
+    pub wall_s: f64,
+    /// The row's `error_pct` (per cent, or the metric's units for an `abs` metric).
+    pub error: f64,
+    /// The row carries a bar (finite tolerance); otherwise it is reported as measured.
+    pub gated: bool,
+}
+
+/// The rows of one case (and metric) at the resolutions it was run, sorted by run time.
+#[derive(Debug, Clone)]
+pub struct CostSeries {
+    pub label: String,
+    pub points: Vec<CostPoint>,
+}
+
+/// A gate's bar drawn as a horizontal dashed line.
+#[derive(Debug, Clone)]
+pub struct GateLine {
+    pub value: f64,
+    pub label: String,
+    /// Index of the one series the bar belongs to (drawn in its colour), if only one.
+    pub series: Option<usize>,
+}
+
+/// One panel of an accuracy-cost figure: at most about six series on one axis.
+#[derive(Debug, Clone)]
+pub struct CostPanel {
+    pub title: String,
+    pub y_label: String,
+    pub series: Vec<CostSeries>,
+    pub bars: Vec<GateLine>,
+    /// Errors below this (round-off level, or exactly zero) are drawn at it, marked ▼.
+    pub floor: f64,
+}
+
+impl CostPanel {
+    /// Whether an error is drawn at the floor (below it, zero or not finite-positive).
+    pub fn is_floored(&self, error: f64) -> bool {
+        !(error > self.floor)
+    }
+}
+
+/// Error against run time as small multiples: one panel per metric family.
+#[derive(Debug, Clone)]
+pub struct CostFigure {
+    pub title: String,
+    pub x_label: String,
+    pub panels: Vec<CostPanel>,
+    /// Caption lines printed under the panels.
+    pub notes: Vec<String>,
+}
+
 const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -97,6 +162,8 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(227, 119, 194),
     RGBColor(23, 190, 207),
 ];
+
+const GREY: RGBColor = RGBColor(90, 90, 90);
 
 /// A perceptually ordered dark-blue -> teal -> yellow ramp (viridis-like endpoints).
 fn colour_map(t: f64) -> RGBColor {
@@ -119,22 +186,198 @@ fn colour_map(t: f64) -> RGBColor {
 }
 
 /// Axis tick text with at most four significant digits (no float noise such as 0.30000000000000004).
-fn tick_label(v: f64) -> String {
+pub fn tick_label(v: f64) -> String {
+    tick_label_sig(v, 4)
+}
+
+/// Tick text with at most `sig` significant digits (scientific outside 1e-3..1e4).
+fn tick_label_sig(v: f64, sig: usize) -> String {
     let a = v.abs();
-    if a == 0.0 {
-        "0".to_string()
+    if a == 0.0 || !v.is_finite() {
+        if v.is_finite() {
+            "0".to_string()
+        } else {
+            format!("{}", v)
+        }
     } else if (1e-3..1e4).contains(&a) {
-        let text = format!("{:.*}", (3 - a.log10().floor() as i32).max(0) as usize, v);
+        let decimals = (sig as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
+        let text = format!("{:.*}", decimals, v);
         if text.contains('.') {
             text.trim_end_matches('0').trim_end_matches('.').to_string()
         } else {
             text
         }
     } else {
-        format!("{:.1e}", v)
+        format!("{:.*e}", sig.saturating_sub(3), v)
     }
 }
 
+/// The fewest significant digits (at least four) that give every tick a distinct label.
+fn label_digits(ticks: &[f64]) -> usize {
+    (4..=12)
+        .find(|&sig| {
+            let labels: Vec<String> = ticks.iter().map(|t| tick_label_sig(*t, sig)).collect();
+            labels.windows(2).all(|w| w[0] != w[1])
+        })
+        .unwrap_or(12)
+}
+
+/// Tick positions for an axis over `lo..hi` (positive for a log axis): decades when the
+/// range holds at least three (thinned to at most seven), else 1-2-5 x 10^k, else
+/// 1..9 x 10^k, else evenly spaced values; never fewer than three ticks.
+pub fn axis_ticks(lo: f64, hi: f64, log: bool) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+        return Vec::new();
+    }
+    if log && lo > 0.0 {
+        log_ticks(lo, hi)
+    } else {
+        linear_ticks(lo, hi)
+    }
+}
+
+fn within(v: f64, lo: f64, hi: f64, log: bool) -> bool {
+    if log {
+        let eps = 1e-9 * (hi.log10() - lo.log10()).abs().max(1e-12);
+        let l = v.log10();
+        l >= lo.log10() - eps && l <= hi.log10() + eps
+    } else {
+        let eps = 1e-9 * (hi - lo);
+        v >= lo - eps && v <= hi + eps
+    }
+}
+
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let k0 = lo.log10().floor() as i32;
+    let k1 = hi.log10().ceil() as i32;
+    let decades: Vec<i32> = (k0..=k1)
+        .filter(|k| within(10f64.powi(*k), lo, hi, true))
+        .collect();
+    if decades.len() >= 3 {
+        let step = decades.len().div_ceil(7) as i32;
+        let thinned: Vec<f64> = decades
+            .iter()
+            .filter(|k| k.rem_euclid(step) == 0)
+            .map(|k| 10f64.powi(*k))
+            .collect();
+        if thinned.len() >= 3 {
+            return thinned;
+        }
+        return decades.iter().map(|k| 10f64.powi(*k)).collect();
+    }
+    for mantissas in [
+        &[1.0, 2.0, 5.0][..],
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+    ] {
+        let ticks: Vec<f64> = (k0..=k1)
+            .flat_map(|k| mantissas.iter().map(move |m| m * 10f64.powi(k)))
+            .filter(|v| within(*v, lo, hi, true))
+            .collect();
+        if ticks.len() >= 3 {
+            return ticks;
+        }
+    }
+    linear_ticks(lo, hi)
+}
+
+fn linear_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = hi - lo;
+    let top = span.log10().ceil() as i32;
+    for e in (top - 15..=top).rev() {
+        for m in [5.0, 2.0, 1.0] {
+            let step = m * 10f64.powi(e);
+            let first = (lo / step).ceil() as i64;
+            let last = (hi / step).floor() as i64;
+            if last - first + 1 >= 3 {
+                return (first..=last)
+                    .map(|i| i as f64 * step)
+                    .filter(|v| within(*v, lo, hi, false))
+                    .collect();
+            }
+        }
+    }
+    vec![lo, 0.5 * (lo + hi), hi]
+}
+
+/// Light grid positions: 1..9 x 10^k on a log axis with decade ticks, else none.
+fn light_ticks(lo: f64, hi: f64, log: bool, bold: &[f64]) -> Vec<f64> {
+    let decades = bold
+        .iter()
+        .all(|b| (b.log10() - b.log10().round()).abs() < 1e-9);
+    if !log || !decades || lo <= 0.0 {
+        return Vec::new();
+    }
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    (k0..=k1)
+        .flat_map(|k| (2..10).map(move |m| m as f64 * 10f64.powi(k)))
+        .filter(|v| within(*v, lo, hi, true))
+        .collect()
+}
+
+/// An axis whose key points are the ticks chosen above, linear or logarithmic.
+#[derive(Clone)]
+struct TickedAxis {
+    lo: f64,
+    hi: f64,
+    log: bool,
+    bold: Vec<f64>,
+    light: Vec<f64>,
+}
+
+impl TickedAxis {
+    fn new(lo: f64, hi: f64, log: bool) -> Self {
+        let bold = axis_ticks(lo, hi, log);
+        let light = light_ticks(lo, hi, log, &bold);
+        Self {
+            lo,
+            hi,
+            log,
+            bold,
+            light,
+        }
+    }
+    fn fraction(&self, v: f64) -> f64 {
+        if self.log {
+            (v.max(f64::MIN_POSITIVE).log10() - self.lo.log10())
+                / (self.hi.log10() - self.lo.log10())
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        }
+    }
+    fn digits(&self) -> usize {
+        label_digits(&self.bold)
+    }
+}
+
+impl Ranged for TickedAxis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let t = self.fraction(*value);
+        let t = if t.is_finite() {
+            t.clamp(-10.0, 10.0)
+        } else {
+            0.0
+        };
+        (limit.0 as f64 + t * (limit.1 - limit.0) as f64).round() as i32
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.light.clone()
+        } else {
+            self.bold.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+/// The padded range of finite values (positive ones on a log axis). A log axis spans at
+/// least a factor two, so its ticks read distinctly.
 fn range_of(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
@@ -149,13 +392,349 @@ fn range_of(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> 
         return None;
     }
     if log {
-        let (l, h) = (lo.log10(), hi.log10());
-        let pad = ((h - l) * 0.05).max(0.05);
+        let (mut l, mut h) = (lo.log10(), hi.log10());
+        if h - l < 0.3 {
+            let c = 0.5 * (h + l);
+            l = c - 0.15;
+            h = c + 0.15;
+        }
+        let pad = ((h - l) * 0.06).max(0.03);
         Some((10f64.powf(l - pad), 10f64.powf(h + pad)))
     } else {
-        let pad = ((hi - lo) * 0.05).max(1e-12 + hi.abs() * 1e-3);
+        let pad = ((hi - lo) * 0.05).max(1e-12 + hi.abs().max(lo.abs()) * 1e-3);
         Some((lo - pad, hi + pad))
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// The structure markers: a text element whose content is a marker is replaced by a group
+// tag once the SVG is written (plotters' SVG backend has no groups of its own).
+
+const MARK: &str = "ppv-structure-mark";
+
+/// The class of the group holding one panel's plotted points.
+pub const DATA_GROUP_CLASS: &str = "plot-data";
+
+fn mark<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, what: &str) -> Result<(), String> {
+    area.draw_text(
+        &format!("{} {}", MARK, what),
+        &TextStyle::from(("sans-serif", 1)),
+        (0, 0),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Replace every marker text element with the group tag it stands for.
+fn apply_marks(svg: &str) -> String {
+    let mut out = String::with_capacity(svg.len());
+    let mut rest = svg;
+    while let Some(at) = rest.find(MARK) {
+        let Some(open) = rest[..at].rfind("<text") else {
+            break;
+        };
+        let Some(close_rel) = rest[at..].find("</text>") else {
+            break;
+        };
+        let content = rest[at + MARK.len()..at + close_rel].trim();
+        out.push_str(&rest[..open]);
+        if let Some(area) = content.strip_prefix("open ") {
+            out.push_str(&format!(
+                "<g class=\"{}\" data-area=\"{}\">",
+                DATA_GROUP_CLASS, area
+            ));
+        } else {
+            out.push_str("</g>");
+        }
+        rest = &rest[at + close_rel + "</text>".len()..];
+    }
+    out.push_str(rest);
+    out
+}
+
+// ---------------------------------------------------------------------------------------
+// One panel: a plotting area with ticked axes and a legend column beside it.
+
+#[derive(Clone, Copy, PartialEq)]
+enum Shape {
+    Circle,
+    Square,
+    Diamond,
+    /// Marks a value clipped to the floor.
+    TriangleDown,
+}
+
+const SHAPES: [Shape; 3] = [Shape::Circle, Shape::Square, Shape::Diamond];
+
+struct Mark {
+    at: (f64, f64),
+    shape: Shape,
+    filled: bool,
+    colour: RGBColor,
+    size: i32,
+}
+
+struct Line {
+    points: Vec<(f64, f64)>,
+    colour: RGBColor,
+    dashed: bool,
+    width: u32,
+}
+
+struct LegendEntry {
+    colour: RGBColor,
+    /// `Some(dashed)` draws a line sample.
+    line: Option<bool>,
+    marker: Option<(Shape, bool)>,
+    text: String,
+}
+
+struct Panel {
+    title: String,
+    x_label: String,
+    y_label: String,
+    x: TickedAxis,
+    y: TickedAxis,
+    lines: Vec<Line>,
+    marks: Vec<Mark>,
+    /// (x, low, high, colour) vertical error bars.
+    error_bars: Vec<(f64, f64, f64, RGBColor)>,
+    legend: Vec<LegendEntry>,
+}
+
+const LEGEND_WIDTH: u32 = 290;
+const LEGEND_CHARS: usize = 40;
+
+fn err(e: impl ToString) -> String {
+    e.to_string()
+}
+
+fn draw_mark<DB: DrawingBackend, CT: plotters::coord::CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    m: &Mark,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let style = if m.filled {
+        m.colour.filled()
+    } else {
+        m.colour.stroke_width(2)
+    };
+    let s = m.size;
+    match m.shape {
+        Shape::Circle => chart
+            .draw_series(std::iter::once(
+                EmptyElement::at(m.at) + Circle::new((0, 0), s as u32, style),
+            ))
+            .map(|_| ())
+            .map_err(err),
+        Shape::Square => chart
+            .draw_series(std::iter::once(
+                EmptyElement::at(m.at) + Rectangle::new([(-s, -s), (s, s)], style),
+            ))
+            .map(|_| ())
+            .map_err(err),
+        Shape::Diamond | Shape::TriangleDown => {
+            let s1 = s + 1;
+            let pts = if m.shape == Shape::Diamond {
+                vec![(0, -s1), (s1, 0), (0, s1), (-s1, 0)]
+            } else {
+                vec![(-s1, -s), (s1, -s), (0, s1)]
+            };
+            if m.filled {
+                chart
+                    .draw_series(std::iter::once(
+                        EmptyElement::at(m.at) + Polygon::new(pts, style),
+                    ))
+                    .map(|_| ())
+                    .map_err(err)
+            } else {
+                let mut closed = pts.clone();
+                closed.push(pts[0]);
+                chart
+                    .draw_series(std::iter::once(
+                        EmptyElement::at(m.at) + PathElement::new(closed, style),
+                    ))
+                    .map(|_| ())
+                    .map_err(err)
+            }
+        }
+    }
+}
+
+/// Split a legend text into lines of at most `width` characters at spaces, hyphens or commas.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut current = String::new();
+    let mut word = String::new();
+    let flush_word = |current: &mut String, word: &mut String, lines: &mut Vec<String>| {
+        if current.chars().count() + word.chars().count() > width && !current.is_empty() {
+            lines.push(current.trim_end().to_string());
+            current.clear();
+        }
+        current.push_str(word);
+        word.clear();
+    };
+    for c in text.chars() {
+        word.push(c);
+        if c == ' ' || c == '-' || c == ',' || c == '_' {
+            flush_word(&mut current, &mut word, &mut lines);
+        }
+    }
+    flush_word(&mut current, &mut word, &mut lines);
+    if !current.trim().is_empty() {
+        lines.push(current.trim_end().to_string());
+    }
+    lines
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+    top: i32,
+) -> Result<(), String> {
+    let (_, h) = area.dim_in_pixel();
+    let text_style = TextStyle::from(("sans-serif", 13))
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let mut y = top;
+    let line_h = 15;
+    for (k, e) in entries.iter().enumerate() {
+        let lines = wrap(&e.text, LEGEND_CHARS);
+        if y + line_h * lines.len() as i32 > h as i32 - 4 {
+            let left = entries.len() - k;
+            area.draw_text(&format!("... {} more", left), &text_style, (8, y))
+                .map_err(err)?;
+            break;
+        }
+        if let Some(dashed) = e.line {
+            if dashed {
+                for (a, b) in [(4, 10), (14, 20), (24, 30)] {
+                    area.draw(&PathElement::new(
+                        vec![(a, y), (b, y)],
+                        e.colour.stroke_width(2),
+                    ))
+                    .map_err(err)?;
+                }
+            } else {
+                area.draw(&PathElement::new(
+                    vec![(4, y), (30, y)],
+                    e.colour.stroke_width(2),
+                ))
+                .map_err(err)?;
+            }
+        }
+        if let Some((shape, filled)) = e.marker {
+            let style = if filled {
+                e.colour.filled()
+            } else {
+                e.colour.stroke_width(2)
+            };
+            let c = (17, y);
+            match shape {
+                Shape::Circle => area.draw(&Circle::new(c, 4, style)).map_err(err)?,
+                Shape::Square => area
+                    .draw(&Rectangle::new(
+                        [(c.0 - 4, c.1 - 4), (c.0 + 4, c.1 + 4)],
+                        style,
+                    ))
+                    .map_err(err)?,
+                Shape::Diamond => area
+                    .draw(&Polygon::new(
+                        vec![
+                            (c.0, c.1 - 5),
+                            (c.0 + 5, c.1),
+                            (c.0, c.1 + 5),
+                            (c.0 - 5, c.1),
+                        ],
+                        style,
+                    ))
+                    .map_err(err)?,
+                Shape::TriangleDown => area
+                    .draw(&Polygon::new(
+                        vec![(c.0 - 5, c.1 - 4), (c.0 + 5, c.1 - 4), (c.0, c.1 + 5)],
+                        style,
+                    ))
+                    .map_err(err)?,
+            }
+        }
+        for (i, l) in lines.iter().enumerate() {
+            area.draw_text(l, &text_style, (38, y + i as i32 * line_h))
+                .map_err(err)?;
+        }
+        y += line_h * lines.len() as i32 + 5;
+    }
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let (w, _) = area.dim_in_pixel();
+    let (plot_part, legend_part) = area.split_horizontally(w.saturating_sub(LEGEND_WIDTH));
+    let mut chart = ChartBuilder::on(&plot_part)
+        .caption(&p.title, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(42)
+        .y_label_area_size(72)
+        .build_cartesian_2d(p.x.clone(), p.y.clone())
+        .map_err(err)?;
+    let (xd, yd) = (p.x.digits(), p.y.digits());
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .x_label_formatter(&|v| tick_label_sig(*v, xd))
+        .y_label_formatter(&|v| tick_label_sig(*v, yd))
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()
+        .map_err(err)?;
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    mark(
+        &plot_part,
+        &format!("open {} {} {} {}", px.start, py.start, px.end, py.end),
+    )?;
+    for l in &p.lines {
+        if l.points.len() < 2 {
+            continue;
+        }
+        if l.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    l.points.clone(),
+                    8,
+                    5,
+                    l.colour.stroke_width(l.width),
+                ))
+                .map_err(err)?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(
+                    l.points.clone(),
+                    l.colour.stroke_width(l.width),
+                ))
+                .map_err(err)?;
+        }
+    }
+    for (x, lo, hi, colour) in &p.error_bars {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(*x, *lo), (*x, *hi)],
+                colour.stroke_width(1),
+            )))
+            .map_err(err)?;
+    }
+    for m in &p.marks {
+        draw_mark(&mut chart, m)?;
+    }
+    mark(&plot_part, "close")?;
+    // The legend column starts level with the plotting area's top.
+    let (_, base_y) = plot_part.get_base_pixel();
+    draw_legend(&legend_part, &p.legend, py.start - base_y + 6)
 }
 
 /// Render a figure to an SVG string. Text is drawn by the SVG viewer, so no
@@ -163,20 +742,25 @@ fn range_of(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> 
 pub fn render_svg(fig: &Figure) -> Result<String, String> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (720, 480)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let size = if fig.heatmap.is_some() {
+            (720, 520)
+        } else {
+            (720 + LEGEND_WIDTH, 480)
+        };
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
         if let Some(map) = &fig.heatmap {
             draw_heatmap(&root, fig, map)?;
         } else {
-            draw_series(&root, fig)?;
+            draw_panel(&root, &series_panel(fig))?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(err)?;
     }
-    Ok(svg)
+    Ok(apply_marks(&svg))
 }
 
 fn draw_heatmap<DB: DrawingBackend>(
-    root: &DrawingArea<DB, plotters::coord::Shift>,
+    root: &DrawingArea<DB, Shift>,
     fig: &Figure,
     map: &Heatmap,
 ) -> Result<(), String>
@@ -184,196 +768,296 @@ where
     DB::ErrorType: 'static,
 {
     let (lo, hi) = range_of(map.values.iter().copied(), false).unwrap_or((0.0, 1.0));
+    let (ex, ey) = (
+        if map.extent.0 > 0.0 {
+            map.extent.0
+        } else {
+            1.0
+        },
+        if map.extent.1 > 0.0 {
+            map.extent.1
+        } else {
+            1.0
+        },
+    );
     let mut chart = ChartBuilder::on(root)
         .caption(&fig.title, ("sans-serif", 18))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..map.extent.0, 0.0..map.extent.1)
-        .map_err(|e| e.to_string())?;
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(72)
+        .build_cartesian_2d(
+            TickedAxis::new(0.0, ex, false),
+            TickedAxis::new(0.0, ey, false),
+        )
+        .map_err(err)?;
+    let (xd, yd) = (
+        label_digits(&axis_ticks(0.0, ex, false)),
+        label_digits(&axis_ticks(0.0, ey, false)),
+    );
     chart
         .configure_mesh()
         .x_desc(&fig.x_label)
         .y_desc(&fig.y_label)
+        .x_label_formatter(&|v| tick_label_sig(*v, xd))
+        .y_label_formatter(&|v| tick_label_sig(*v, yd))
+        .label_style(("sans-serif", 13))
         .disable_mesh()
         .draw()
-        .map_err(|e| e.to_string())?;
-    let dx = map.extent.0 / map.nx as f64;
-    let dy = map.extent.1 / map.ny as f64;
-    let cells = (0..map.ny).flat_map(|j| (0..map.nx).map(move |i| (i, j)));
-    chart
-        .draw_series(cells.map(|(i, j)| {
-            let t = ((map.values[j * map.nx + i] - lo) / (hi - lo).max(1e-300)).clamp(0.0, 1.0);
-            let colour = colour_map(t);
-            Rectangle::new(
-                [
-                    (i as f64 * dx, j as f64 * dy),
-                    ((i + 1) as f64 * dx, (j + 1) as f64 * dy),
-                ],
-                colour.filled(),
-            )
-        }))
-        .map_err(|e| e.to_string())?;
+        .map_err(err)?;
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    mark(
+        root,
+        &format!("open {} {} {} {}", px.start, py.start, px.end, py.end),
+    )?;
+    if map.nx > 0 && map.ny > 0 && map.values.len() >= map.nx * map.ny {
+        let dx = ex / map.nx as f64;
+        let dy = ey / map.ny as f64;
+        let cells = (0..map.ny).flat_map(|j| (0..map.nx).map(move |i| (i, j)));
+        chart
+            .draw_series(cells.map(|(i, j)| {
+                let t = ((map.values[j * map.nx + i] - lo) / (hi - lo).max(1e-300)).clamp(0.0, 1.0);
+                Rectangle::new(
+                    [
+                        (i as f64 * dx, j as f64 * dy),
+                        ((i + 1) as f64 * dx, (j + 1) as f64 * dy),
+                    ],
+                    colour_map(t).filled(),
+                )
+            }))
+            .map_err(err)?;
+    }
+    mark(root, "close")?;
     Ok(())
 }
 
-fn draw_series<DB: DrawingBackend>(
-    root: &DrawingArea<DB, plotters::coord::Shift>,
-    fig: &Figure,
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let xs = fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let ys = fig.series.iter().flat_map(|s| {
-        let errs = s.y_err.clone().unwrap_or_default();
-        s.points
-            .iter()
-            .enumerate()
-            .flat_map(move |(i, p)| {
-                let (m, pl) = errs.get(i).copied().unwrap_or((0.0, 0.0));
-                [p.1, p.1 - m, p.1 + pl]
-            })
-            .collect::<Vec<_>>()
-    });
-    let (x0, x1) = range_of(xs, fig.x_log).unwrap_or((1.0, 10.0));
-    let (y0, y1) = range_of(ys, fig.y_log).unwrap_or((1.0, 10.0));
-    match (fig.x_log, fig.y_log) {
-        (false, false) => {
-            let chart = ChartBuilder::on(root)
-                .caption(&fig.title, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(|e| e.to_string())?;
-            finish(chart, fig)
-        }
-        (true, true) => {
-            let chart = ChartBuilder::on(root)
-                .caption(&fig.title, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-                .map_err(|e| e.to_string())?;
-            finish(chart, fig)
-        }
-        (true, false) => {
-            let chart = ChartBuilder::on(root)
-                .caption(&fig.title, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
-                .map_err(|e| e.to_string())?;
-            finish(chart, fig)
-        }
-        (false, true) => {
-            let chart = ChartBuilder::on(root)
-                .caption(&fig.title, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
-                .map_err(|e| e.to_string())?;
-            finish(chart, fig)
+/// The one panel of a series figure: ranges over every finite point (and error bar).
+fn series_panel(fig: &Figure) -> Panel {
+    let keep = |p: &(f64, f64)| {
+        p.0.is_finite() && p.1.is_finite() && (!fig.x_log || p.0 > 0.0) && (!fig.y_log || p.1 > 0.0)
+    };
+    let xs = fig
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().filter(|p| keep(p)).map(|p| p.0));
+    let mut ys: Vec<f64> = Vec::new();
+    for s in &fig.series {
+        for (i, p) in s.points.iter().enumerate() {
+            if !keep(p) {
+                continue;
+            }
+            ys.push(p.1);
+            if let Some((m, pl)) = s.y_err.as_ref().and_then(|e| e.get(i)) {
+                ys.push(p.1 + pl);
+                if !fig.y_log || p.1 - m > 0.0 {
+                    ys.push(p.1 - m);
+                }
+            }
         }
     }
-}
-
-fn finish<'a, DB, X, Y>(
-    mut chart: ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    fig: &Figure,
-) -> Result<(), String>
-where
-    DB: DrawingBackend + 'a,
-    DB::ErrorType: 'static,
-    X: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
-    Y: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
-{
-    chart
-        .configure_mesh()
-        .x_desc(&fig.x_label)
-        .y_desc(&fig.y_label)
-        .x_label_formatter(&|v| tick_label(*v))
-        .y_label_formatter(&|v| tick_label(*v))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| e.to_string())?;
+    let (x0, x1) = range_of(xs, fig.x_log).unwrap_or((1.0, 10.0));
+    let (y0, y1) = range_of(ys.into_iter(), fig.y_log).unwrap_or((1.0, 10.0));
+    let mut panel = Panel {
+        title: fig.title.clone(),
+        x_label: fig.x_label.clone(),
+        y_label: fig.y_label.clone(),
+        x: TickedAxis::new(x0, x1, fig.x_log),
+        y: TickedAxis::new(y0, y1, fig.y_log),
+        lines: Vec::new(),
+        marks: Vec::new(),
+        error_bars: Vec::new(),
+        legend: Vec::new(),
+    };
     for (k, s) in fig.series.iter().enumerate() {
         let colour = PALETTE[k % PALETTE.len()];
+        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(keep).collect();
+        let (line, marker, size) = match s.style {
+            SeriesStyle::Line => (Some(false), None, 0),
+            SeriesStyle::LineMarkers => (Some(false), Some((Shape::Circle, true)), 3),
+            SeriesStyle::Markers => (None, Some((Shape::Circle, true)), 4),
+            SeriesStyle::Dashed => (Some(true), None, 0),
+        };
+        if let Some(dashed) = line {
+            panel.lines.push(Line {
+                points: pts.clone(),
+                colour,
+                dashed,
+                width: 2,
+            });
+        }
+        if let Some((shape, filled)) = marker {
+            panel.marks.extend(pts.iter().map(|p| Mark {
+                at: *p,
+                shape,
+                filled,
+                colour,
+                size,
+            }));
+        }
+        if let Some(errs) = &s.y_err {
+            for (p, (m, pl)) in s.points.iter().zip(errs.iter()) {
+                if !keep(p) {
+                    continue;
+                }
+                let lo = if fig.y_log && p.1 - m <= 0.0 {
+                    y0
+                } else {
+                    p.1 - m
+                };
+                panel
+                    .error_bars
+                    .push((p.0, lo.max(y0), (p.1 + pl).min(y1), colour));
+            }
+        }
+        panel.legend.push(LegendEntry {
+            colour,
+            line,
+            marker,
+            text: s.label.clone(),
+        });
+    }
+    panel
+}
+
+// ---------------------------------------------------------------------------------------
+// Accuracy against cost: small multiples.
+
+const CELL: (u32, u32) = (800, 400);
+
+/// The panel of a cost figure, on the figure's shared time axis.
+fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis) -> Panel {
+    let ys = p
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|q| q.error.max(p.floor)))
+        .chain(p.bars.iter().map(|b| b.value))
+        .chain(
+            p.series
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .any(|q| p.is_floored(q.error))
+                .then_some(p.floor),
+        );
+    let (y0, y1) = range_of(ys, true).unwrap_or((p.floor.max(1e-12), 10.0));
+    let mut panel = Panel {
+        title: p.title.clone(),
+        x_label: x_label.to_string(),
+        y_label: p.y_label.clone(),
+        x: x.clone(),
+        y: TickedAxis::new(y0, y1, true),
+        lines: Vec::new(),
+        marks: Vec::new(),
+        error_bars: Vec::new(),
+        legend: Vec::new(),
+    };
+    let mut any_floored = false;
+    for (k, s) in p.series.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        let shape = SHAPES[k % SHAPES.len()];
         let pts: Vec<(f64, f64)> = s
             .points
             .iter()
-            .copied()
-            .filter(|p| {
-                p.0.is_finite()
-                    && p.1.is_finite()
-                    && (!fig.x_log || p.0 > 0.0)
-                    && (!fig.y_log || p.1 > 0.0)
-            })
+            .map(|q| (q.wall_s.clamp(x.lo, x.hi), q.error.max(p.floor)))
             .collect();
-        let legend_colour = colour;
-        match s.style {
-            SeriesStyle::Line | SeriesStyle::LineMarkers => {
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-                    .map_err(|e| e.to_string())?
-                    .label(&s.label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], legend_colour.stroke_width(2))
-                    });
-                if s.style == SeriesStyle::LineMarkers {
-                    chart
-                        .draw_series(pts.iter().map(|p| Circle::new(*p, 3, colour.filled())))
-                        .map_err(|e| e.to_string())?;
-                }
-            }
-            SeriesStyle::Markers => {
-                chart
-                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, colour.filled())))
-                    .map_err(|e| e.to_string())?
-                    .label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, legend_colour.filled()));
-            }
-            SeriesStyle::Dashed => {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        pts.clone(),
-                        6,
-                        4,
-                        colour.stroke_width(2),
-                    ))
-                    .map_err(|e| e.to_string())?
-                    .label(&s.label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], legend_colour.stroke_width(1))
-                    });
-            }
-        }
-        if let Some(errs) = &s.y_err {
-            let bars = s.points.iter().zip(errs.iter()).filter_map(|(p, (m, pl))| {
-                let lo = p.1 - m;
-                let hi = p.1 + pl;
-                if fig.y_log && lo <= 0.0 {
-                    return None;
-                }
-                Some(PathElement::new(
-                    vec![(p.0, lo), (p.0, hi)],
-                    colour.stroke_width(1),
-                ))
+        panel.lines.push(Line {
+            points: pts.clone(),
+            colour,
+            dashed: false,
+            width: 2,
+        });
+        for (q, at) in s.points.iter().zip(pts.iter()) {
+            let floored = p.is_floored(q.error);
+            any_floored |= floored;
+            panel.marks.push(Mark {
+                at: *at,
+                shape: if floored { Shape::TriangleDown } else { shape },
+                filled: q.gated,
+                colour,
+                size: 4,
             });
-            chart.draw_series(bars).map_err(|e| e.to_string())?;
         }
+        panel.legend.push(LegendEntry {
+            colour,
+            line: Some(false),
+            marker: Some((shape, true)),
+            text: s.label.clone(),
+        });
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| e.to_string())?;
-    Ok(())
+    for b in &p.bars {
+        let colour = b.series.map_or(GREY, |k| PALETTE[k % PALETTE.len()]);
+        panel.lines.push(Line {
+            points: vec![(x.lo, b.value), (x.hi, b.value)],
+            colour,
+            dashed: true,
+            width: 2,
+        });
+        panel.legend.push(LegendEntry {
+            colour,
+            line: Some(true),
+            marker: None,
+            text: b.label.clone(),
+        });
+    }
+    if any_floored {
+        panel.legend.push(LegendEntry {
+            colour: GREY,
+            line: None,
+            marker: Some((Shape::TriangleDown, true)),
+            text: format!("at or below {}: drawn at it", tick_label(p.floor)),
+        });
+    }
+    panel
+}
+
+/// Render an accuracy-cost figure: a grid of panels (two per row) on one time axis,
+/// each with its legend column, and the caption lines under the grid.
+pub fn render_cost_svg(fig: &CostFigure) -> Result<String, String> {
+    let n = fig.panels.len().max(1);
+    let cols = if n == 1 { 1 } else { 2 };
+    let rows = n.div_ceil(cols);
+    let width = CELL.0 * cols as u32;
+    let caption: Vec<String> = fig
+        .notes
+        .iter()
+        .flat_map(|t| wrap(t, (width as usize / 7).max(40)))
+        .collect();
+    let head = 40u32;
+    let foot = 12 + 17 * caption.len() as u32;
+    let height = head + CELL.1 * rows as u32 + foot;
+    let xs = fig.panels.iter().flat_map(|p| {
+        p.series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|q| q.wall_s))
+    });
+    let (x0, x1) = range_of(xs, true).unwrap_or((0.1, 10.0));
+    let x = TickedAxis::new(x0, x1, true);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let (title, rest) = root.split_vertically(head);
+        let (grid, footer) = rest.split_vertically(CELL.1 * rows as u32);
+        title
+            .draw_text(
+                &fig.title,
+                &TextStyle::from(("sans-serif", 20))
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+                (width as i32 / 2, head as i32 / 2),
+            )
+            .map_err(err)?;
+        let cells = grid.split_evenly((rows, cols));
+        for (p, cell) in fig.panels.iter().zip(cells.iter()) {
+            draw_panel(cell, &cost_panel(p, &fig.x_label, &x))?;
+        }
+        let style = TextStyle::from(("sans-serif", 13)).color(&BLACK);
+        for (i, line) in caption.iter().enumerate() {
+            footer
+                .draw_text(line, &style, (12, 6 + 17 * i as i32))
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(apply_marks(&svg))
 }
 
 #[cfg(test)]
@@ -390,6 +1074,56 @@ mod tests {
     }
 
     #[test]
+    fn at_least_three_ticks_whatever_the_range() {
+        // Many decades: decades only, thinned to at most seven.
+        let t = axis_ticks(1e-12, 1e3, true);
+        assert!(t.len() >= 3 && t.len() <= 8, "{:?}", t);
+        assert!(t
+            .iter()
+            .all(|v| (v.log10() - v.log10().round()).abs() < 1e-9));
+        // About a decade: 1-2-5.
+        assert_eq!(
+            axis_ticks(0.15, 1.2, true)
+                .iter()
+                .map(|v| tick_label(*v))
+                .collect::<Vec<_>>(),
+            ["0.2", "0.5", "1"]
+        );
+        // Under a decade: 1..9 x 10^k.
+        assert_eq!(
+            axis_ticks(2.5, 6.5, true)
+                .iter()
+                .map(|v| tick_label(*v))
+                .collect::<Vec<_>>(),
+            ["3", "4", "5", "6"]
+        );
+        // Well under a decade: evenly spaced.
+        let t = axis_ticks(4.2, 4.45, true);
+        assert!(t.len() >= 3, "{:?}", t);
+        assert!(t.iter().all(|v| (4.2..=4.45).contains(v)));
+        // Linear, tiny and negative ranges.
+        for (lo, hi) in [(0.0, 1.0), (-3.0, -2.9), (1.0, 1.0 + 1e-9), (-1e6, 2e6)] {
+            let t = axis_ticks(lo, hi, false);
+            assert!(t.len() >= 3 && t.len() <= 11, "{} {} {:?}", lo, hi, t);
+            let d = label_digits(&t);
+            let labels: Vec<String> = t.iter().map(|v| tick_label_sig(*v, d)).collect();
+            assert!(labels.windows(2).all(|w| w[0] != w[1]), "{:?}", labels);
+        }
+        assert!(axis_ticks(1.0, 1.0, false).is_empty());
+    }
+
+    #[test]
+    fn legend_text_wraps_at_word_breaks() {
+        let lines = wrap("model-a-difelice-divided-smoothed-sampling p = 1.93", 20);
+        assert!(lines.len() >= 3);
+        assert!(lines.iter().all(|l| l.chars().count() <= 20), "{:?}", lines);
+        assert_eq!(
+            lines.concat().replace(' ', ""),
+            "model-a-difelice-divided-smoothed-samplingp=1.93"
+        );
+    }
+
+    #[test]
     fn svg_renders_series_and_heatmap() {
         let fig = Figure::new("t", "title", "x", "y").log_log().with_series(
             Series::new("a", vec![(1.0, 2.0), (10.0, 0.2)], SeriesStyle::LineMarkers)
@@ -397,6 +1131,9 @@ mod tests {
         );
         let svg = render_svg(&fig).unwrap();
         assert!(svg.contains("<svg") && svg.contains("title"));
+        assert!(!svg.contains(MARK));
+        assert_eq!(svg.matches("<g class=\"plot-data\"").count(), 1);
+        assert_eq!(svg.matches("<g ").count(), svg.matches("</g>").count());
         let mut map = Figure::new("h", "height map", "x [m]", "y [m]");
         map.heatmap = Some(Heatmap {
             nx: 2,
@@ -405,5 +1142,45 @@ mod tests {
             extent: (1.0, 1.0),
         });
         assert!(render_svg(&map).unwrap().matches("<rect").count() >= 4);
+    }
+
+    #[test]
+    fn cost_figure_marks_floored_points_and_bars() {
+        let panel = CostPanel {
+            title: "p".into(),
+            y_label: "error [%]".into(),
+            series: vec![CostSeries {
+                label: "case a".into(),
+                points: vec![
+                    CostPoint {
+                        wall_s: 0.1,
+                        error: 0.0,
+                        gated: true,
+                    },
+                    CostPoint {
+                        wall_s: 0.2,
+                        error: 2.0,
+                        gated: false,
+                    },
+                ],
+            }],
+            bars: vec![GateLine {
+                value: 1.0,
+                label: "bar 1 %".into(),
+                series: None,
+            }],
+            floor: 1e-6,
+        };
+        assert!(panel.is_floored(0.0) && panel.is_floored(f64::NAN) && !panel.is_floored(2.0));
+        let fig = CostFigure {
+            title: "t".into(),
+            x_label: "wall time [s]".into(),
+            panels: vec![panel.clone(), panel],
+            notes: vec!["a caption".into()],
+        };
+        let svg = render_cost_svg(&fig).unwrap();
+        assert_eq!(svg.matches("<g class=\"plot-data\"").count(), 2);
+        assert!(svg.contains("at or below 1.0e-6") && svg.contains("bar 1 %"));
+        assert!(svg.contains("a caption"));
     }
 }

@@ -3,7 +3,9 @@
 //! `<out>/results/<name>.json`, always in registry order, so parallel test
 //! threads produce the same report however they interleave.
 
-use super::figure::{render_svg, Figure, Series, SeriesStyle};
+use super::figure::{
+    render_cost_svg, render_svg, CostFigure, CostPanel, CostPoint, CostSeries, Figure, GateLine,
+};
 use super::runner::sanitize;
 use super::{benchmarks, BenchmarkResult, Row};
 use proppant::{Error, Result};
@@ -63,11 +65,16 @@ pub fn load_results(out: &Path) -> Result<Vec<BenchmarkResult>> {
 /// Rewrite `summary.csv`, `REPORT.md` and the SVGs from the stored results.
 pub fn rebuild(out: &Path) -> Result<()> {
     let results = load_results(out)?;
+    write_report(out, &results)
+}
+
+/// Write `summary.csv`, `REPORT.md` and the SVGs of `results` into `out`.
+pub fn write_report(out: &Path, results: &[BenchmarkResult]) -> Result<()> {
     fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
-    write_summary(&out.join("summary.csv"), &results)?;
+    write_summary(&out.join("summary.csv"), results)?;
     let mut md = String::new();
-    write_header(&mut md, &results);
-    for r in &results {
+    write_header(&mut md, results);
+    for r in results {
         write_section(&mut md, r, out)?;
     }
     let path = out.join("REPORT.md");
@@ -182,26 +189,122 @@ fn write_header(md: &mut String, results: &[BenchmarkResult]) {
          (tests run benchmarks in parallel threads, so they include contention).\n",
         SUMMARY_HEADER
     );
+    write_accuracy_cost(md, results);
+    md.push('\n');
+    write_known_failures(md, results);
+}
+
+/// The largest relative error (per cent) among `rows`, if any is finite.
+fn largest_error<'a>(rows: impl Iterator<Item = &'a Row>) -> Option<f64> {
+    rows.filter(|x| !is_abs_metric(&x.metric) && x.error_pct.is_finite())
+        .map(|x| x.error_pct)
+        .fold(None, |m: Option<f64>, e| Some(m.map_or(e, |m| m.max(e))))
+}
+
+/// One line of the accuracy-cost summary.
+struct AccuracyCost {
+    /// Cheapest resolution at which every gated row passes: label, largest error, wall s.
+    cheapest_passing: Option<(String, Option<f64>, f64)>,
+    /// Dearest resolution: label, largest error of its accuracy rows, wall s.
+    dearest: Option<(String, Option<f64>, f64)>,
+}
+
+fn rows_at<'a>(r: &'a BenchmarkResult, label: &'a str) -> impl Iterator<Item = &'a Row> {
+    r.rows.iter().filter(move |x| x.resolution == label)
+}
+
+fn accuracy_cost(r: &BenchmarkResult) -> AccuracyCost {
+    let plotted = plotted_metrics(r);
+    let mut by_cost: Vec<&(String, f64, f64)> = r.resolutions.iter().collect();
+    by_cost.sort_by(|a, b| a.2.total_cmp(&b.2));
+    let cheapest_passing = by_cost
+        .iter()
+        .find(|(label, _, _)| {
+            let gated: Vec<&Row> = rows_at(r, label)
+                .filter(|x| x.tolerance_pct.is_finite())
+                .collect();
+            !gated.is_empty() && gated.iter().all(|x| x.passed)
+        })
+        .map(|(label, _, wall)| {
+            let err = largest_error(
+                rows_at(r, label)
+                    .filter(|x| x.tolerance_pct.is_finite() && is_accuracy_metric(&x.metric)),
+            );
+            (label.clone(), err, *wall)
+        });
+    let dearest = by_cost.last().map(|(label, _, wall)| {
+        let err = largest_error(rows_at(r, label).filter(|x| plotted.contains(&x.metric)));
+        (label.clone(), err, *wall)
+    });
+    AccuracyCost {
+        cheapest_passing,
+        dearest,
+    }
+}
+
+fn fmt_err(e: Option<f64>) -> String {
+    e.map_or_else(|| "—".to_string(), |e| format!("{:.3}", e))
+}
+
+/// The accuracy-cost summary: per benchmark, the cheapest resolution that meets every bar,
+/// the dearest one, the known failures with their ceilings, and a link to the section.
+fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
     let _ = writeln!(
         md,
-        "| benchmark | seed | rows | failed | wall s |\n|---|---|---|---|---|"
+        "## Accuracy and cost at a glance\n\n\
+         Per benchmark: the cheapest resolution (by wall time) at which every gated row meets its bar, \
+         with the largest relative error of its gated accuracy rows and its wall time; the dearest \
+         resolution run, with the largest relative error of its accuracy rows (gated or reported; \
+         `abs` metrics, in their own units, are left out of both) and its wall time; and the known \
+         failures with their ceilings. The seed's own error is not among the rows a benchmark hands \
+         over, so it is not shown here (where a bar is the seed's own error, the section and the \
+         benchmark's README say so).\n"
+    );
+    let _ = writeln!(
+        md,
+        "| benchmark | seed | rows (failed) | cheapest resolution meeting every bar | its largest error % | its wall s | dearest resolution | its largest error % | its wall s | known failures (ceilings) | total wall s |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in results {
-        let f = r.rows.iter().filter(|x| !x.passed).count();
-        let w: f64 = r.resolutions.iter().map(|x| x.2).sum();
+        let failed = r.rows.iter().filter(|x| !x.passed).count();
+        let total: f64 = r.resolutions.iter().map(|x| x.2).sum();
+        let ac = accuracy_cost(r);
+        let (c_label, c_err, c_wall) = match &ac.cheapest_passing {
+            Some((l, e, w)) => (format!("`{}`", l), fmt_err(*e), format!("{:.2}", w)),
+            None => ("none".to_string(), "—".to_string(), "—".to_string()),
+        };
+        let (d_label, d_err, d_wall) = match &ac.dearest {
+            Some((l, e, w)) => (format!("`{}`", l), fmt_err(*e), format!("{:.2}", w)),
+            None => ("—".to_string(), "—".to_string(), "—".to_string()),
+        };
+        let known: Vec<String> = crate::gate::KNOWN_FAILURES
+            .iter()
+            .filter(|k| k.tier == r.tier && k.benchmark == r.name)
+            .map(|k| format!("{}", k.ceiling))
+            .collect();
+        let known = if known.is_empty() {
+            "0".to_string()
+        } else {
+            format!("{} (≤ {})", known.len(), known.join(", "))
+        };
         let _ = writeln!(
             md,
-            "| [{}](#{}) | {} | {} | {} | {:.1} |",
+            "| [{}](#{}) | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
             r.name,
             r.name,
             r.seed_section,
             r.rows.len(),
-            f,
-            w
+            failed,
+            c_label,
+            c_err,
+            c_wall,
+            d_label,
+            d_err,
+            d_wall,
+            known,
+            total
         );
     }
-    md.push('\n');
-    write_known_failures(md, results);
 }
 
 /// The known failures of the gate ([`crate::gate::KNOWN_FAILURES`]) with the error each was
@@ -261,51 +364,274 @@ fn write_known_failures(md: &mut String, results: &[BenchmarkResult]) {
     md.push('\n');
 }
 
-/// Mean error of one metric at one resolution.
-struct ErrorPoint {
-    label: String,
-    size: f64,
-    wall_s: f64,
-    mean_error: f64,
+/// Words that mark a metric as no accuracy claim: observed orders, costs, diagnostics,
+/// timings. Such rows stay in the tables, never on an error axis.
+pub const NOT_ACCURACY: [&str; 5] = ["order", "cost", "diagnostic", "ns-per", "wall"];
+
+/// Errors below this (per cent, or the metric's units for an `abs` metric) are round-off
+/// level: drawn at the floor and marked, and left out of observed orders. A panel whose
+/// smallest bar is under 100 x this floor uses a floor 100 times below its smallest bar.
+pub const ROUND_OFF_FLOOR: f64 = 1e-6;
+
+/// Series per panel before a family is split over more panels.
+pub const MAX_SERIES_PER_PANEL: usize = 6;
+
+/// Whether a metric's rows are an accuracy claim (not an order, cost or diagnostic).
+pub fn is_accuracy_metric(metric: &str) -> bool {
+    let m = metric.to_ascii_lowercase();
+    metric != "run-error" && !NOT_ACCURACY.iter().any(|w| m.contains(w))
 }
 
-/// Mean error per (metric, resolution), over cases, for the error-vs-run-time plot.
-fn error_by_metric(r: &BenchmarkResult) -> Vec<(String, Vec<ErrorPoint>)> {
+/// Whether a metric's error is absolute (in its own units), as its name says.
+fn is_abs_metric(metric: &str) -> bool {
+    metric.to_ascii_lowercase().contains("abs")
+}
+
+/// The metrics on a result's error axis: accuracy metrics with at least one gated row.
+pub fn plotted_metrics(r: &BenchmarkResult) -> Vec<String> {
     let mut metrics: Vec<String> = Vec::new();
     for row in &r.rows {
-        if !metrics.contains(&row.metric) && row.metric != "run-error" {
+        if is_accuracy_metric(&row.metric)
+            && row.tolerance_pct.is_finite()
+            && !metrics.contains(&row.metric)
+        {
             metrics.push(row.metric.clone());
         }
     }
     metrics
-        .into_iter()
-        .map(|m| {
-            let pts = r
-                .resolutions
+}
+
+/// The family a metric is drawn with: its first word, and whether it is absolute.
+fn family_of(metric: &str) -> (String, bool) {
+    let word = metric
+        .split(['_', '-', ' ', ':'])
+        .find(|w| !w.is_empty())
+        .unwrap_or(metric);
+    (word.to_string(), is_abs_metric(metric))
+}
+
+/// The characteristic size of a row's resolution, if the result lists it.
+fn size_of(r: &BenchmarkResult, resolution: &str) -> Option<f64> {
+    r.resolutions
+        .iter()
+        .find(|(label, _, _)| label == resolution)
+        .map(|(_, size, _)| *size)
+        .filter(|s| s.is_finite() && *s > 0.0)
+}
+
+/// One case (and metric) at the resolutions it was run, sorted by run time.
+struct CaseSeries<'a> {
+    metric: String,
+    case: String,
+    rows: Vec<&'a Row>,
+    order: Option<f64>,
+}
+
+/// One panel's series, its floor and its title.
+struct PanelRows<'a> {
+    title: String,
+    abs: bool,
+    series: Vec<CaseSeries<'a>>,
+    floor: f64,
+}
+
+fn fmt_bar(v: f64) -> String {
+    super::figure::tick_label(v)
+}
+
+/// The panels of a result's error-against-run-time figure: the rows of the plotted metrics
+/// grouped per (metric, case), families split so no panel holds more than
+/// [`MAX_SERIES_PER_PANEL`] series.
+fn cost_panels(r: &BenchmarkResult) -> Vec<PanelRows<'_>> {
+    let metrics = plotted_metrics(r);
+    let mut families: Vec<((String, bool), Vec<CaseSeries>)> = Vec::new();
+    for row in &r.rows {
+        if !metrics.contains(&row.metric) || !row.error_pct.is_finite() || row.error_pct < 0.0 {
+            continue;
+        }
+        let fam = family_of(&row.metric);
+        let k = match families.iter().position(|(f, _)| *f == fam) {
+            Some(k) => k,
+            None => {
+                families.push((fam, Vec::new()));
+                families.len() - 1
+            }
+        };
+        let list = &mut families[k].1;
+        match list
+            .iter_mut()
+            .find(|s| s.metric == row.metric && s.case == row.case)
+        {
+            Some(s) => s.rows.push(row),
+            None => list.push(CaseSeries {
+                metric: row.metric.clone(),
+                case: row.case.clone(),
+                rows: vec![row],
+                order: None,
+            }),
+        }
+    }
+    let mut panels = Vec::new();
+    for ((word, abs), mut series) in families {
+        let min_bar = series
+            .iter()
+            .flat_map(|s| s.rows.iter())
+            .map(|x| x.tolerance_pct)
+            .filter(|t| t.is_finite() && *t > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let floor = ROUND_OFF_FLOOR.min(min_bar / 100.0);
+        for s in &mut series {
+            s.rows.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+            let pts: Vec<(f64, f64)> = s
+                .rows
                 .iter()
-                .filter_map(|(label, size, wall)| {
-                    let errs: Vec<f64> = r
+                .filter(|x| x.error_pct > floor)
+                .filter_map(|x| size_of(r, &x.resolution).map(|size| (size, x.error_pct)))
+                .collect();
+            s.order = observed_order(&pts);
+        }
+        let mut names: Vec<&str> = Vec::new();
+        for s in &series {
+            if !names.contains(&s.metric.as_str()) {
+                names.push(&s.metric);
+            }
+        }
+        let base = if names.len() == 1 {
+            names[0].to_string()
+        } else {
+            format!("{} metrics ({})", word, names.len())
+        };
+        let count = series.len().div_ceil(MAX_SERIES_PER_PANEL);
+        let per = series.len().div_ceil(count.max(1)).max(1);
+        let mut rest = series;
+        let mut k = 0;
+        while !rest.is_empty() {
+            let tail = rest.split_off(per.min(rest.len()));
+            k += 1;
+            let title = if count > 1 {
+                format!("{} ({}/{})", base, k, count)
+            } else {
+                base.clone()
+            };
+            panels.push(PanelRows {
+                title,
+                abs,
+                series: rest,
+                floor,
+            });
+            rest = tail;
+        }
+    }
+    panels
+}
+
+fn series_label(s: &CaseSeries, one_metric: bool) -> String {
+    let mut label = if one_metric {
+        s.case.clone()
+    } else {
+        format!("{} · {}", s.case, s.metric)
+    };
+    if let Some(p) = s.order {
+        let _ = write!(label, "  (p = {:.2})", p);
+    }
+    label
+}
+
+/// The error-against-run-time figure of a result, or `None` when it has no gated accuracy row.
+fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> {
+    if panels.is_empty() {
+        return None;
+    }
+    let mut fig_panels = Vec::new();
+    for p in panels {
+        let one_metric = p.series.windows(2).all(|w| w[0].metric == w[1].metric);
+        let unit = if p.abs { "" } else { " %" };
+        let mut bars: Vec<(f64, Vec<usize>)> = Vec::new();
+        for (k, s) in p.series.iter().enumerate() {
+            for x in s.rows.iter().filter(|x| x.tolerance_pct.is_finite()) {
+                let t = x.tolerance_pct;
+                match bars
+                    .iter_mut()
+                    .find(|(v, _)| (v - t).abs() <= 1e-9 * t.abs().max(1e-300))
+                {
+                    Some((_, owners)) if !owners.contains(&k) => owners.push(k),
+                    Some(_) => {}
+                    None => bars.push((t, vec![k])),
+                }
+            }
+        }
+        bars.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let several = bars.len() > 1;
+        let gate_lines = bars
+            .iter()
+            .map(|(v, owners)| {
+                let single = (owners.len() == 1).then(|| owners[0]);
+                let mut label = format!("bar {}{}", fmt_bar(*v), unit);
+                if let (true, Some(k)) = (several, single) {
+                    let _ = write!(label, " ({})", p.series[k].case);
+                }
+                GateLine {
+                    value: *v,
+                    label,
+                    series: single.filter(|_| several),
+                }
+            })
+            .collect();
+        fig_panels.push(CostPanel {
+            title: p.title.clone(),
+            y_label: if p.abs {
+                "|error| [metric units]".to_string()
+            } else {
+                "error [%]".to_string()
+            },
+            series: p
+                .series
+                .iter()
+                .map(|s| CostSeries {
+                    label: series_label(s, one_metric),
+                    points: s
                         .rows
                         .iter()
-                        .filter(|x| {
-                            x.metric == m && &x.resolution == label && x.error_pct.is_finite()
+                        .map(|x| CostPoint {
+                            wall_s: if x.wall_s > 0.0 { x.wall_s } else { 1e-6 },
+                            error: x.error_pct,
+                            gated: x.tolerance_pct.is_finite(),
                         })
-                        .map(|x| x.error_pct)
-                        .collect();
-                    if errs.is_empty() {
-                        return None;
-                    }
-                    Some(ErrorPoint {
-                        label: label.clone(),
-                        size: *size,
-                        wall_s: *wall,
-                        mean_error: errs.iter().sum::<f64>() / errs.len() as f64,
-                    })
+                        .collect(),
                 })
-                .collect();
-            (m, pts)
-        })
-        .collect()
+                .collect(),
+            bars: gate_lines,
+            floor: p.floor,
+        });
+    }
+    let plotted = plotted_metrics(r);
+    let mut left_out: Vec<String> = Vec::new();
+    for row in &r.rows {
+        if !plotted.contains(&row.metric) && !left_out.contains(&row.metric) {
+            left_out.push(row.metric.clone());
+        }
+    }
+    let mut notes = vec![format!(
+        "One line per case (and metric) at the resolutions it was run, its points in order of run time \
+         (the row's wall time). Filled markers: gated rows; open markers: rows reported without a bar \
+         (other resolutions of the same study). ▼: error at or below the panel's floor (round-off level \
+         or zero; {} unless the legend says otherwise), drawn at the floor. Dashed: the gate's bar. \
+         p: observed order, the least-squares slope of log error against log resolution size \
+         (three or more points above the floor).",
+        fmt_bar(ROUND_OFF_FLOOR)
+    )];
+    if !left_out.is_empty() {
+        notes.push(format!(
+            "Not on an error axis (orders, costs, diagnostics, or no row gated): {}.",
+            left_out.join(", ")
+        ));
+    }
+    Some(CostFigure {
+        title: format!("{}: error against run time", r.name),
+        x_label: "wall time of the run [s]".to_string(),
+        panels: fig_panels,
+        notes,
+    })
 }
 
 /// Least-squares slope of log(error) against log(size): the observed order.
@@ -375,51 +701,55 @@ fn write_section(md: &mut String, r: &BenchmarkResult, out: &Path) -> Result<()>
         write_svg(out, &file, fig)?;
         let _ = writeln!(md, "![{}]({})\n", fig.title, file);
     }
-    // Error against run time, one series per metric, log-log.
-    let by_metric = error_by_metric(r);
-    let mut fig = Figure::new(
-        "error-vs-runtime",
-        &format!("{}: error against run time", r.name),
-        "wall time [s]",
-        "mean error [%] (abs for *abs* metrics)",
-    )
-    .log_log();
-    let _ = writeln!(
-        md,
-        "| metric | resolution | wall s | mean error | observed order |\n|---|---|---|---|---|"
-    );
-    for (m, pts) in &by_metric {
-        let order = observed_order(
-            &pts.iter()
-                .map(|p| (p.size, p.mean_error))
-                .collect::<Vec<_>>(),
-        );
-        for (k, p) in pts.iter().enumerate() {
-            let ord = if k == 0 {
-                order
-                    .map(|o| format!("{:.2}", o))
-                    .unwrap_or_else(|| "—".to_string())
-            } else {
-                String::new()
-            };
+    // Error against run time: small multiples, one series per case and metric.
+    let panels = cost_panels(r);
+    match cost_figure(r, &panels) {
+        Some(fig) => {
             let _ = writeln!(
                 md,
-                "| {} | {} | {:.3} | {:.4} | {} |",
-                m, p.label, p.wall_s, p.mean_error, ord
+                "Error against run time, per case (points in order of run time; p: observed order):\n"
+            );
+            let _ = writeln!(
+                md,
+                "| panel | case | metric | resolutions | cheapest: error, wall s | dearest: error, wall s | p |\n\
+                 |---|---|---|---|---|---|---|"
+            );
+            for p in &panels {
+                for s in &p.series {
+                    let (Some(first), Some(last)) = (s.rows.first(), s.rows.last()) else {
+                        continue;
+                    };
+                    let labels: Vec<&str> = s.rows.iter().map(|x| x.resolution.as_str()).collect();
+                    let _ = writeln!(
+                        md,
+                        "| {} | {} | {} | {} | {:.4}, {:.3} | {:.4}, {:.3} | {} |",
+                        p.title,
+                        s.case,
+                        s.metric,
+                        labels.join(", "),
+                        first.error_pct,
+                        first.wall_s,
+                        last.error_pct,
+                        last.wall_s,
+                        s.order
+                            .map_or_else(|| "—".to_string(), |o| format!("{:.2}", o))
+                    );
+                }
+            }
+            md.push('\n');
+            let file = format!("{}-error-vs-runtime.svg", r.name);
+            let svg = render_cost_svg(&fig).map_err(|e| io_err(&out.join(&file), e))?;
+            let path = out.join(&file);
+            fs::write(&path, svg).map_err(|e| io_err(&path, e))?;
+            let _ = writeln!(md, "![error against run time]({})\n", file);
+        }
+        None => {
+            let _ = writeln!(
+                md,
+                "No gated accuracy row, so no error-against-run-time figure.\n"
             );
         }
-        fig.series.push(Series::new(
-            m.clone(),
-            pts.iter()
-                .map(|p| (p.wall_s.max(1e-6), p.mean_error.max(1e-12)))
-                .collect(),
-            SeriesStyle::LineMarkers,
-        ));
     }
-    md.push('\n');
-    let file = format!("{}-error-vs-runtime.svg", r.name);
-    write_svg(out, &file, &fig)?;
-    let _ = writeln!(md, "![error against run time]({})\n", file);
     if !r.stage_seconds.is_empty() {
         let _ = writeln!(md, "| stage | wall s |\n|---|---|");
         for (s, t) in &r.stage_seconds {
@@ -428,6 +758,78 @@ fn write_section(md: &mut String, r: &BenchmarkResult, out: &Path) -> Result<()>
         md.push('\n');
     }
     Ok(())
+}
+
+fn parse_num(text: &str) -> f64 {
+    match text.trim() {
+        "inf" => f64::INFINITY,
+        "-inf" => f64::NEG_INFINITY,
+        t => t.parse().unwrap_or(f64::NAN),
+    }
+}
+
+/// Results rebuilt from a `summary.csv` alone (rows and, per resolution, the largest row wall
+/// time; sizes, figures and texts are not in the CSV, so observed orders cannot be computed).
+/// Lets the report's tables and error-against-run-time figures be redrawn from a committed
+/// summary.
+pub fn results_from_summary(path: &Path, tier: crate::Tier) -> Result<Vec<BenchmarkResult>> {
+    let mut reader = csv::Reader::from_path(path).map_err(|e| io_err(path, e))?;
+    let header = reader.headers().map_err(|e| io_err(path, e))?.clone();
+    if header.iter().collect::<Vec<_>>().join(",") != SUMMARY_HEADER {
+        return Err(Error::invalid(
+            "summary.csv header",
+            header.iter().collect::<Vec<_>>().join(","),
+            SUMMARY_HEADER,
+        ));
+    }
+    let mut results: Vec<BenchmarkResult> = Vec::new();
+    for record in reader.records() {
+        let rec = record.map_err(|e| io_err(path, e))?;
+        let field = |k: usize| rec.get(k).unwrap_or("").to_string();
+        let row = Row {
+            benchmark: field(0),
+            case: field(1),
+            resolution: field(2),
+            metric: field(3),
+            value: parse_num(&field(4)),
+            reference: parse_num(&field(5)),
+            error_pct: parse_num(&field(6)),
+            tolerance_pct: parse_num(&field(7)),
+            wall_s: parse_num(&field(8)),
+            passed: field(9) == "true",
+        };
+        let k = match results.iter().position(|r| r.name == row.benchmark) {
+            Some(k) => k,
+            None => {
+                results.push(BenchmarkResult {
+                    name: row.benchmark.clone(),
+                    seed_section: String::new(),
+                    description: String::new(),
+                    references: Vec::new(),
+                    tier,
+                    rows: Vec::new(),
+                    resolutions: Vec::new(),
+                    figures: Vec::new(),
+                    notes: Vec::new(),
+                    stage_seconds: Vec::new(),
+                    errors: Vec::new(),
+                });
+                results.len() - 1
+            }
+        };
+        let r = &mut results[k];
+        let wall = if row.wall_s.is_finite() {
+            row.wall_s
+        } else {
+            0.0
+        };
+        match r.resolutions.iter_mut().find(|x| x.0 == row.resolution) {
+            Some(x) => x.2 = x.2.max(wall),
+            None => r.resolutions.push((row.resolution.clone(), f64::NAN, wall)),
+        }
+        r.rows.push(row);
+    }
+    Ok(results)
 }
 
 /// Make sure nothing unexpected happens to rows of a result (used by tests).
