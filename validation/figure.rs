@@ -133,6 +133,9 @@ pub struct CostPanel {
     pub bars: Vec<GateLine>,
     /// Errors below this (round-off level, or exactly zero) are drawn at it, marked ▼.
     pub floor: f64,
+    /// Panels with the same group (one metric family split over several panels) share
+    /// their error range, so they compare at a glance.
+    pub y_group: usize,
 }
 
 impl CostPanel {
@@ -377,7 +380,7 @@ impl Ranged for TickedAxis {
 }
 
 /// The padded range of finite values (positive ones on a log axis). A log axis spans at
-/// least a factor two, so its ticks read distinctly.
+/// least 0.04 decades (10 %), so a nearly constant series is not drawn as a wall of ticks.
 fn range_of(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
@@ -393,12 +396,12 @@ fn range_of(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> 
     }
     if log {
         let (mut l, mut h) = (lo.log10(), hi.log10());
-        if h - l < 0.3 {
+        if h - l < 0.04 {
             let c = 0.5 * (h + l);
-            l = c - 0.15;
-            h = c + 0.15;
+            l = c - 0.02;
+            h = c + 0.02;
         }
-        let pad = ((h - l) * 0.06).max(0.03);
+        let pad = (h - l) * 0.06;
         Some((10f64.powf(l - pad), 10f64.powf(h + pad)))
     } else {
         let pad = ((hi - lo) * 0.05).max(1e-12 + hi.abs().max(lo.abs()) * 1e-3);
@@ -783,6 +786,7 @@ where
     let mut chart = ChartBuilder::on(root)
         .caption(&fig.title, ("sans-serif", 18))
         .margin(12)
+        .margin_right(36)
         .x_label_area_size(42)
         .y_label_area_size(72)
         .build_cartesian_2d(
@@ -923,21 +927,17 @@ fn series_panel(fig: &Figure) -> Panel {
 
 const CELL: (u32, u32) = (800, 400);
 
-/// The panel of a cost figure, on the figure's shared time axis.
-fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis) -> Panel {
-    let ys = p
-        .series
+/// The errors a panel draws (floored ones at the floor) and its bars.
+fn panel_values(p: &CostPanel) -> impl Iterator<Item = f64> + '_ {
+    p.series
         .iter()
         .flat_map(|s| s.points.iter().map(|q| q.error.max(p.floor)))
         .chain(p.bars.iter().map(|b| b.value))
-        .chain(
-            p.series
-                .iter()
-                .flat_map(|s| s.points.iter())
-                .any(|q| p.is_floored(q.error))
-                .then_some(p.floor),
-        );
-    let (y0, y1) = range_of(ys, true).unwrap_or((p.floor.max(1e-12), 10.0));
+}
+
+/// The panel of a cost figure, on the figure's shared time axis and its group's error range.
+fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis, y: (f64, f64)) -> Panel {
+    let (y0, y1) = y;
     let mut panel = Panel {
         title: p.title.clone(),
         x_label: x_label.to_string(),
@@ -1047,7 +1047,13 @@ pub fn render_cost_svg(fig: &CostFigure) -> Result<String, String> {
             .map_err(err)?;
         let cells = grid.split_evenly((rows, cols));
         for (p, cell) in fig.panels.iter().zip(cells.iter()) {
-            draw_panel(cell, &cost_panel(p, &fig.x_label, &x))?;
+            let group = fig
+                .panels
+                .iter()
+                .filter(|q| q.y_group == p.y_group)
+                .flat_map(panel_values);
+            let y = range_of(group, true).unwrap_or((p.floor.max(1e-12), 10.0));
+            draw_panel(cell, &cost_panel(p, &fig.x_label, &x, y))?;
         }
         let style = TextStyle::from(("sans-serif", 13)).color(&BLACK);
         for (i, line) in caption.iter().enumerate() {
@@ -1170,6 +1176,7 @@ mod tests {
                 series: None,
             }],
             floor: 1e-6,
+            y_group: 0,
         };
         assert!(panel.is_floored(0.0) && panel.is_floored(f64::NAN) && !panel.is_floored(2.0));
         let fig = CostFigure {

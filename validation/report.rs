@@ -366,11 +366,21 @@ fn write_known_failures(md: &mut String, results: &[BenchmarkResult]) {
 
 /// Words that mark a metric as no accuracy claim: observed orders, costs, diagnostics,
 /// timings. Such rows stay in the tables, never on an error axis.
-pub const NOT_ACCURACY: [&str; 5] = ["order", "cost", "diagnostic", "ns-per", "wall"];
+/// (`wall` only as a time: a metric about a wall, such as a wall flow rate, is an accuracy.)
+pub const NOT_ACCURACY: [&str; 8] = [
+    "order",
+    "cost",
+    "diagnostic",
+    "ns-per",
+    "wall-time",
+    "wall_time",
+    "wall time",
+    "wall_s",
+];
 
 /// Errors below this (per cent, or the metric's units for an `abs` metric) are round-off
 /// level: drawn at the floor and marked, and left out of observed orders. A panel whose
-/// smallest bar is under 100 x this floor uses a floor 100 times below its smallest bar.
+/// smallest bar is under 1000 x this floor uses a floor 1000 times below its smallest bar.
 pub const ROUND_OFF_FLOOR: f64 = 1e-6;
 
 /// Series per panel before a family is split over more panels.
@@ -430,6 +440,8 @@ struct CaseSeries<'a> {
 /// One panel's series, its floor and its title.
 struct PanelRows<'a> {
     title: String,
+    /// The family's index: its panels share an error range.
+    group: usize,
     abs: bool,
     series: Vec<CaseSeries<'a>>,
     floor: f64,
@@ -472,14 +484,14 @@ fn cost_panels(r: &BenchmarkResult) -> Vec<PanelRows<'_>> {
         }
     }
     let mut panels = Vec::new();
-    for ((word, abs), mut series) in families {
+    for (group, ((word, abs), mut series)) in families.into_iter().enumerate() {
         let min_bar = series
             .iter()
             .flat_map(|s| s.rows.iter())
             .map(|x| x.tolerance_pct)
             .filter(|t| t.is_finite() && *t > 0.0)
             .fold(f64::INFINITY, f64::min);
-        let floor = ROUND_OFF_FLOOR.min(min_bar / 100.0);
+        let floor = ROUND_OFF_FLOOR.min(min_bar / 1000.0);
         for s in &mut series {
             s.rows.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
             let pts: Vec<(f64, f64)> = s
@@ -496,8 +508,9 @@ fn cost_panels(r: &BenchmarkResult) -> Vec<PanelRows<'_>> {
                 names.push(&s.metric);
             }
         }
-        let base = if names.len() == 1 {
-            names[0].to_string()
+        let joined = names.join(", ");
+        let base = if names.len() == 1 || joined.chars().count() <= 60 {
+            joined
         } else {
             format!("{} metrics ({})", word, names.len())
         };
@@ -515,6 +528,7 @@ fn cost_panels(r: &BenchmarkResult) -> Vec<PanelRows<'_>> {
             };
             panels.push(PanelRows {
                 title,
+                group,
                 abs,
                 series: rest,
                 floor,
@@ -602,6 +616,7 @@ fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> 
                 .collect(),
             bars: gate_lines,
             floor: p.floor,
+            y_group: p.group,
         });
     }
     let plotted = plotted_metrics(r);

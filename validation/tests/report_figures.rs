@@ -225,6 +225,16 @@ fn synthetic() -> BenchmarkResult {
             1e-8,
             wall,
         ));
+        // A metric about a wall is an accuracy; a wall time is not.
+        rows.push(row(
+            "channel",
+            label,
+            "masked_wall_flow_rate",
+            0.1 / size,
+            5.0,
+            wall,
+        ));
+        rows.push(row("all", label, "wall_time_per_step", 3.0, 5.0, wall));
         let drag = if label == "16" {
             6.0
         } else {
@@ -306,7 +316,13 @@ fn synthetic_report_figures_read_at_a_glance() {
     let result = synthetic();
     assert_eq!(
         report::plotted_metrics(&result),
-        ["speed", "divergence_max_abs", "drag-lead", "drag-trail"]
+        [
+            "speed",
+            "divergence_max_abs",
+            "masked_wall_flow_rate",
+            "drag-lead",
+            "drag-trail"
+        ]
     );
     report::write_report(&out, &[result]).expect("write the report");
     let checked = check_dir(&out);
@@ -315,14 +331,17 @@ fn synthetic_report_figures_read_at_a_glance() {
         .iter()
         .find(|(n, _)| n == "synthetic-error-vs-runtime.svg")
         .expect("the error-against-run-time figure");
-    // speed: 8 series over two panels; divergence; drag-lead + drag-trail share a family.
-    assert_eq!(cost.1, 4, "{checked:?}");
+    // speed: 8 series over two panels; divergence; masked; drag-lead + drag-trail share a
+    // family.
+    assert_eq!(cost.1, 5, "{checked:?}");
     let svg = fs::read_to_string(out.join("synthetic-error-vs-runtime.svg")).unwrap();
     assert!(svg.contains("speed (1/2)") && svg.contains("speed (2/2)"));
-    assert!(svg.contains("or no row gated): speed_observed_order, cost: ns-per-step."));
+    assert!(svg.contains(
+        "or no row gated): wall_time_per_step, speed_observed_order, cost: ns-per-step."
+    ));
     assert!(!svg.contains("speed_observed_order ·") && !svg.contains("ns-per-step ·"));
-    // The round-off values are drawn at the floor, 100 x below the 1e-8 bar, and say so.
-    assert!(svg.contains("at or below 1.0e-10"), "no floor legend");
+    // The round-off values are drawn at the floor, 1000 x below the 1e-8 bar, and say so.
+    assert!(svg.contains("at or below 1.0e-11"), "no floor legend");
     // Second order in the resolution size, printed in the legend.
     assert!(
         svg.contains("(p = 2.00)"),
