@@ -141,7 +141,7 @@ pub struct CostPanel {
 impl CostPanel {
     /// Whether an error is drawn at the floor (below it, zero or not finite-positive).
     pub fn is_floored(&self, error: f64) -> bool {
-        !(error > self.floor)
+        error.is_nan() || error <= self.floor
     }
 }
 

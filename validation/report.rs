@@ -205,7 +205,7 @@ fn largest_error<'a>(rows: impl Iterator<Item = &'a Row>) -> Option<f64> {
 struct AccuracyCost {
     /// Cheapest resolution at which every gated row passes: label, largest error, wall s.
     cheapest_passing: Option<(String, Option<f64>, f64)>,
-    /// Dearest resolution: label, largest error of its accuracy rows, wall s.
+    /// Finest resolution: label, largest error of its accuracy rows, wall s.
     dearest: Option<(String, Option<f64>, f64)>,
 }
 
@@ -232,7 +232,15 @@ fn accuracy_cost(r: &BenchmarkResult) -> AccuracyCost {
             );
             (label.clone(), err, *wall)
         });
-    let dearest = by_cost.last().map(|(label, _, wall)| {
+    // The finest resolution: the smallest characteristic size when every size is known,
+    // else the dearest run.
+    let sizes_known = r.resolutions.iter().all(|x| x.1.is_finite() && x.1 > 0.0);
+    let finest = if sizes_known {
+        r.resolutions.iter().min_by(|a, b| a.1.total_cmp(&b.1))
+    } else {
+        by_cost.last().copied()
+    };
+    let dearest = finest.map(|(label, _, wall)| {
         let err = largest_error(rows_at(r, label).filter(|x| plotted.contains(&x.metric)));
         (label.clone(), err, *wall)
     });
@@ -253,8 +261,9 @@ fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
         md,
         "## Accuracy and cost at a glance\n\n\
          Per benchmark: the cheapest resolution (by wall time) at which every gated row meets its bar, \
-         with the largest relative error of its gated accuracy rows and its wall time; the dearest \
-         resolution run, with the largest relative error of its accuracy rows (gated or reported; \
+         with the largest relative error of its gated accuracy rows and its wall time; the finest \
+         resolution run (the smallest characteristic size; the dearest run when sizes are not \
+         known), with the largest relative error of its accuracy rows (gated or reported; \
          `abs` metrics, in their own units, are left out of both) and its wall time; and the known \
          failures with their ceilings. The seed's own error is not among the rows a benchmark hands \
          over, so it is not shown here (where a bar is the seed's own error, the section and the \
@@ -262,7 +271,7 @@ fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
     );
     let _ = writeln!(
         md,
-        "| benchmark | seed | rows (failed) | cheapest resolution meeting every bar | its largest error % | its wall s | dearest resolution | its largest error % | its wall s | known failures (ceilings) | total wall s |\n\
+        "| benchmark | seed | rows (failed) | cheapest resolution meeting every bar | its largest error % | its wall s | finest resolution | its largest error % | its wall s | known failures (ceilings) | total wall s |\n\
          |---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in results {
@@ -270,11 +279,11 @@ fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
         let total: f64 = r.resolutions.iter().map(|x| x.2).sum();
         let ac = accuracy_cost(r);
         let (c_label, c_err, c_wall) = match &ac.cheapest_passing {
-            Some((l, e, w)) => (format!("`{}`", l), fmt_err(*e), format!("{:.2}", w)),
+            Some((l, e, w)) => (format!("`{}`", l), fmt_err(*e), format!("{:.3}", w)),
             None => ("none".to_string(), "—".to_string(), "—".to_string()),
         };
         let (d_label, d_err, d_wall) = match &ac.dearest {
-            Some((l, e, w)) => (format!("`{}`", l), fmt_err(*e), format!("{:.2}", w)),
+            Some((l, e, w)) => (format!("`{}`", l), fmt_err(*e), format!("{:.3}", w)),
             None => ("—".to_string(), "—".to_string(), "—".to_string()),
         };
         let known: Vec<String> = crate::gate::KNOWN_FAILURES
@@ -850,4 +859,57 @@ pub fn results_from_summary(path: &Path, tier: crate::Tier) -> Result<Vec<Benchm
 /// Make sure nothing unexpected happens to rows of a result (used by tests).
 pub fn failed_rows(r: &BenchmarkResult) -> Vec<&Row> {
     r.rows.iter().filter(|x| !x.passed).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orders_costs_and_diagnostics_are_no_accuracy() {
+        for m in [
+            "poiseuille_l2_observed_order",
+            "cost: coupled-ns-per-particle-step",
+            "diagnostic: relative-std-abs",
+            "wall_time_per_step",
+            "run-error",
+        ] {
+            assert!(!is_accuracy_metric(m), "{m}");
+        }
+        for m in [
+            "K",
+            "poiseuille_masked_over_boundary_wall_flow_rate",
+            "restitution-abs",
+            "vw/vt",
+        ] {
+            assert!(is_accuracy_metric(m), "{m}");
+        }
+    }
+
+    #[test]
+    fn families_are_the_first_word_and_the_unit() {
+        assert_eq!(
+            family_of("drag-ratio-dallavalle"),
+            ("drag".to_string(), false)
+        );
+        assert_eq!(
+            family_of("restitution-abs"),
+            ("restitution".to_string(), true)
+        );
+        assert_eq!(
+            family_of("psd D_prof mean of rows+columns"),
+            ("psd".to_string(), false)
+        );
+        assert_eq!(family_of("vw/vt"), ("vw/vt".to_string(), false));
+    }
+
+    #[test]
+    fn observed_order_of_a_power_law() {
+        let pts: Vec<(f64, f64)> = [0.1, 0.05, 0.025]
+            .iter()
+            .map(|h: &f64| (*h, 3.0 * h * h))
+            .collect();
+        assert!((observed_order(&pts).unwrap() - 2.0).abs() < 1e-12);
+        assert!(observed_order(&pts[..2]).is_none());
+    }
 }

@@ -162,6 +162,15 @@ fn check_dir(dir: &Path) -> Vec<(String, usize)> {
     checked
 }
 
+/// Remove a scratch folder unless `PROPPANT_KEEP_FIGURES` is set (to look at the figures).
+fn done(dir: &Path) {
+    if std::env::var_os("PROPPANT_KEEP_FIGURES").is_none() {
+        let _ = fs::remove_dir_all(dir);
+    } else {
+        eprintln!("figures kept in {}", dir.display());
+    }
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(
         "proppant-report-figures-{}-{name}",
@@ -360,6 +369,46 @@ fn synthetic_report_figures_read_at_a_glance() {
         line.contains("| `24` |") && line.contains("| `32` |"),
         "{line}"
     );
+    done(&out);
+}
+
+/// The checks above can fail: a point moved out of its panel, a panel whose y labels are
+/// gone, a line joined against run order, and broken XML are each caught.
+#[test]
+fn the_figure_check_catches_bad_figures() {
+    let out = scratch("bad");
+    report::write_report(&out, &[synthetic()]).expect("write the report");
+    let good = fs::read_to_string(out.join("synthetic-error-vs-runtime.svg")).unwrap();
+    check_svg("good", &good, true);
+    let fails = |svg: String| std::panic::catch_unwind(|| check_svg("bad", &svg, true)).is_err();
+    // A circle far outside every plotting area, inside the first data group.
+    let open = good.find("<g class=\"plot-data\"").unwrap();
+    let after = open + good[open..].find('>').unwrap() + 1;
+    let mut moved = good.clone();
+    moved.insert_str(after, "<circle cx=\"-50\" cy=\"-50\" r=\"3\"/>");
+    assert!(fails(moved), "a point outside its panel was not caught");
+    // Every tick label made non-numeric.
+    let unlabelled = good
+        .replace("\n0.", "\nx0.")
+        .replace("\n1", "\nx1")
+        .replace("\n2", "\nx2")
+        .replace("\n3", "\nx3")
+        .replace("\n5", "\nx5");
+    assert!(fails(unlabelled), "missing tick labels were not caught");
+    // A line whose points run backwards in time.
+    let start = after + good[after..].find("<polyline").unwrap();
+    let key = "points=\"";
+    let p0 = start + good[start..].find(key).unwrap() + key.len();
+    let p1 = p0 + good[p0..].find('"').unwrap();
+    let reversed: Vec<&str> = good[p0..p1].split_whitespace().rev().collect();
+    let mut backwards = good.clone();
+    backwards.replace_range(p0..p1, &reversed.join(" "));
+    assert!(fails(backwards), "a line against run order was not caught");
+    assert!(
+        fails(good.replacen("</g>", "", 1)),
+        "broken XML was not caught"
+    );
+    done(&out);
 }
 
 #[test]
@@ -381,10 +430,12 @@ fn committed_quick_report_figures_read_at_a_glance() {
         "figures written: {checked:?}"
     );
     // The stored results of a local quick run, with the benchmarks' own figures, if present.
+    done(&out);
     let stored = report::load_results(&quick).expect("load stored results");
     if !stored.is_empty() {
         let out = scratch("quick-stored");
         report::write_report(&out, &stored).expect("write the report from stored results");
         check_dir(&out);
+        done(&out);
     }
 }
