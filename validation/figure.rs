@@ -283,6 +283,7 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     linear_ticks(lo, hi)
 }
 
+/// Multiples of the largest 1-2-5 step that gives at least four ticks in the range.
 fn linear_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
     let top = span.log10().ceil() as i32;
@@ -291,7 +292,7 @@ fn linear_ticks(lo: f64, hi: f64) -> Vec<f64> {
             let step = m * 10f64.powi(e);
             let first = (lo / step).ceil() as i64;
             let last = (hi / step).floor() as i64;
-            if last - first + 1 >= 3 {
+            if last - first + 1 >= 4 {
                 return (first..=last)
                     .map(|i| i as f64 * step)
                     .filter(|v| within(*v, lo, hi, false))
