@@ -215,14 +215,38 @@ fn tick_label_sig(v: f64, sig: usize) -> String {
     }
 }
 
+/// How an axis writes its tick labels: significant digits, and whether every label is
+/// scientific (a linear axis with any tick outside 1e-3..1e4 writes them all so, rather
+/// than mixing `5.0e-4` with `0.001`).
+#[derive(Clone, Copy)]
+struct LabelFormat {
+    sig: usize,
+    sci: bool,
+}
+
+impl LabelFormat {
+    fn label(self, v: f64) -> String {
+        if self.sci && v != 0.0 && v.is_finite() {
+            format!("{:.*e}", self.sig.saturating_sub(3), v)
+        } else {
+            tick_label_sig(v, self.sig)
+        }
+    }
+}
+
 /// The fewest significant digits (at least four) that give every tick a distinct label.
-fn label_digits(ticks: &[f64]) -> usize {
+fn label_format(ticks: &[f64], log: bool) -> LabelFormat {
+    let sci = !log
+        && ticks
+            .iter()
+            .any(|t| *t != 0.0 && !(1e-3..1e4).contains(&t.abs()));
     (4..=12)
-        .find(|&sig| {
-            let labels: Vec<String> = ticks.iter().map(|t| tick_label_sig(*t, sig)).collect();
+        .map(|sig| LabelFormat { sig, sci })
+        .find(|f| {
+            let labels: Vec<String> = ticks.iter().map(|t| f.label(*t)).collect();
             labels.windows(2).all(|w| w[0] != w[1])
         })
-        .unwrap_or(12)
+        .unwrap_or(LabelFormat { sig: 12, sci })
 }
 
 /// Tick positions for an axis over `lo..hi` (positive for a log axis): decades when the
@@ -348,8 +372,8 @@ impl TickedAxis {
             (v - self.lo) / (self.hi - self.lo)
         }
     }
-    fn digits(&self) -> usize {
-        label_digits(&self.bold)
+    fn format(&self) -> LabelFormat {
+        label_format(&self.bold, self.log)
     }
 }
 
@@ -684,13 +708,13 @@ where
         .y_label_area_size(72)
         .build_cartesian_2d(p.x.clone(), p.y.clone())
         .map_err(err)?;
-    let (xd, yd) = (p.x.digits(), p.y.digits());
+    let (xd, yd) = (p.x.format(), p.y.format());
     chart
         .configure_mesh()
         .x_desc(&p.x_label)
         .y_desc(&p.y_label)
-        .x_label_formatter(&|v| tick_label_sig(*v, xd))
-        .y_label_formatter(&|v| tick_label_sig(*v, yd))
+        .x_label_formatter(&|v| xd.label(*v))
+        .y_label_formatter(&|v| yd.label(*v))
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .light_line_style(RGBColor(238, 238, 238))
@@ -796,15 +820,15 @@ where
         )
         .map_err(err)?;
     let (xd, yd) = (
-        label_digits(&axis_ticks(0.0, ex, false)),
-        label_digits(&axis_ticks(0.0, ey, false)),
+        label_format(&axis_ticks(0.0, ex, false), false),
+        label_format(&axis_ticks(0.0, ey, false), false),
     );
     chart
         .configure_mesh()
         .x_desc(&fig.x_label)
         .y_desc(&fig.y_label)
-        .x_label_formatter(&|v| tick_label_sig(*v, xd))
-        .y_label_formatter(&|v| tick_label_sig(*v, yd))
+        .x_label_formatter(&|v| xd.label(*v))
+        .y_label_formatter(&|v| yd.label(*v))
         .label_style(("sans-serif", 13))
         .disable_mesh()
         .draw()
@@ -1112,11 +1136,20 @@ mod tests {
         for (lo, hi) in [(0.0, 1.0), (-3.0, -2.9), (1.0, 1.0 + 1e-9), (-1e6, 2e6)] {
             let t = axis_ticks(lo, hi, false);
             assert!(t.len() >= 3 && t.len() <= 11, "{} {} {:?}", lo, hi, t);
-            let d = label_digits(&t);
-            let labels: Vec<String> = t.iter().map(|v| tick_label_sig(*v, d)).collect();
+            let f = label_format(&t, false);
+            let labels: Vec<String> = t.iter().map(|v| f.label(*v)).collect();
             assert!(labels.windows(2).all(|w| w[0] != w[1]), "{:?}", labels);
         }
         assert!(axis_ticks(1.0, 1.0, false).is_empty());
+        // A linear axis does not mix scientific and plain labels.
+        let t = axis_ticks(0.0, 1.5e-3, false);
+        let f = label_format(&t, false);
+        let labels: Vec<String> = t.iter().map(|v| f.label(*v)).collect();
+        assert!(
+            labels.iter().skip(1).all(|l| l.contains('e')),
+            "{:?}",
+            labels
+        );
     }
 
     #[test]
