@@ -526,6 +526,8 @@ struct Panel {
     marks: Vec<Mark>,
     /// (x, low, high, colour) vertical error bars.
     error_bars: Vec<(f64, f64, f64, RGBColor)>,
+    /// (y, text, colour): a value written above the right end of a horizontal bar.
+    bar_labels: Vec<(f64, String, RGBColor)>,
     legend: Vec<LegendEntry>,
 }
 
@@ -760,6 +762,16 @@ where
         draw_mark(&mut chart, m)?;
     }
     mark(&plot_part, "close")?;
+    let label_style = TextStyle::from(("sans-serif", 12)).pos(Pos::new(HPos::Right, VPos::Bottom));
+    for (y, text, colour) in &p.bar_labels {
+        chart
+            .draw_series(std::iter::once(Text::new(
+                text.clone(),
+                (p.x.hi, *y),
+                label_style.color(colour),
+            )))
+            .map_err(err)?;
+    }
     // The legend column starts level with the plotting area's top.
     let (_, base_y) = plot_part.get_base_pixel();
     draw_legend(&legend_part, &p.legend, py.start - base_y + 6)
@@ -894,6 +906,7 @@ fn series_panel(fig: &Figure) -> Panel {
         lines: Vec::new(),
         marks: Vec::new(),
         error_bars: Vec::new(),
+        bar_labels: Vec::new(),
         legend: Vec::new(),
     };
     for (k, s) in fig.series.iter().enumerate() {
@@ -972,6 +985,7 @@ fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis, y: (f64, f64)) -> Pa
         lines: Vec::new(),
         marks: Vec::new(),
         error_bars: Vec::new(),
+        bar_labels: Vec::new(),
         legend: Vec::new(),
     };
     let mut any_floored = false;
@@ -1015,6 +1029,9 @@ fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis, y: (f64, f64)) -> Pa
             dashed: true,
             width: 2,
         });
+        let value = b.label.split(" (").next().unwrap_or(&b.label);
+        let value = value.strip_prefix("bar ").unwrap_or(value).to_string();
+        panel.bar_labels.push((b.value, value, colour));
         panel.legend.push(LegendEntry {
             colour,
             line: Some(true),
