@@ -286,15 +286,28 @@ fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
             Some((l, e, w)) => (format!("`{}`", l), fmt_err(*e), format!("{:.3}", w)),
             None => ("—".to_string(), "—".to_string(), "—".to_string()),
         };
-        let known: Vec<String> = crate::gate::KNOWN_FAILURES
+        let ceilings: Vec<f64> = crate::gate::KNOWN_FAILURES
             .iter()
             .filter(|k| k.tier == r.tier && k.benchmark == r.name)
-            .map(|k| format!("{}", k.ceiling))
+            .map(|k| k.ceiling)
             .collect();
-        let known = if known.is_empty() {
-            "0".to_string()
-        } else {
-            format!("{} (≤ {})", known.len(), known.join(", "))
+        let known = match ceilings.len() {
+            0 => "0".to_string(),
+            1..=4 => format!(
+                "{} (≤ {})",
+                ceilings.len(),
+                ceilings
+                    .iter()
+                    .map(|c| format!("{}", c))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            n => format!(
+                "{} (ceilings {} to {})",
+                n,
+                ceilings.iter().copied().fold(f64::INFINITY, f64::min),
+                ceilings.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            ),
         };
         let _ = writeln!(
             md,
