@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! H3_WAKE_BOX="width,upstream,downstream,cells[,spacing];..." \
-//!   cargo test --release -p proppant-validation --test h3_wake_box_study -- --ignored --nocapture
+//!   cargo test --release -p proppant-validation --test wake_box_study -- --ignored --nocapture
 //! ```
 
 use proppant_validation::benchmarks::ib_drag_verification::Lateral;
