@@ -82,27 +82,27 @@ fn coupling_forces_balance_the_momentum_source_every_step() {
             let mut sim = periodic_box(model, scheme, sampling, [0.0, 0.0, -9.81]);
             for step in 0..30 {
                 sim.step().unwrap();
-                let grid = sim.fluid.grid;
+                let grid = sim.fluid().grid;
                 let vc = grid.cell_volume();
                 let mut on_fluid = [0.0; 3];
                 let mut scale: f64 = 0.0;
                 for c in 0..grid.cells() {
                     let implicit = if model == CouplingModel::ModelA {
                         model_a_implicit_reaction(
-                            sim.fluid.void_fraction()[c],
-                            sim.fluid.pressure_gradient(c),
-                            sim.fluid.viscous_term(c),
+                            sim.fluid().void_fraction()[c],
+                            sim.fluid().pressure_gradient(c),
+                            sim.fluid().viscous_term(c),
                         )
                     } else {
                         [0.0; 3]
                     };
                     for d in 0..3 {
-                        let f = (sim.fluid.momentum_source()[d][c] + implicit[d]) * vc;
+                        let f = (sim.fluid().momentum_source()[d][c] + implicit[d]) * vc;
                         on_fluid[d] += f;
                         scale = scale.max(f.abs());
                     }
                 }
-                let on_particles = sim.coupling.total_particle_force;
+                let on_particles = sim.coupling().total_particle_force;
                 for d in 0..3 {
                     scale = scale.max(on_particles[d].abs());
                     assert!(
@@ -136,7 +136,7 @@ fn total_momentum_is_conserved_in_a_periodic_box() {
 
 fn total_momentum_drift(model: CouplingModel, sampling: VelocitySampling, bar: f64) {
     let mut sim = periodic_box(model, VoidFractionScheme::Divided, sampling, [0.0; 3]);
-    let particles0 = sim.dem.particles().linear_momentum();
+    let particles0 = sim.dem().particles().linear_momentum();
     let scale = particles0.iter().map(|p| p.abs()).fold(0.0, f64::max);
     sim.step().unwrap();
     let p0 = sim.total_momentum();
@@ -184,12 +184,12 @@ fn neutrally_buoyant_particle_at_rest_stays_at_rest() {
                 velocity_sampling,
             };
             let mut sim = CoupledSimulation::new(fluid, d, settings).unwrap();
-            let weight = sim.dem.particles().mass[0] * 9.81;
+            let weight = sim.dem().particles().mass[0] * 9.81;
             for _ in 0..50 {
                 sim.step().unwrap();
-                let f = sim.dem.particles().external_force[0];
+                let f = sim.dem().particles().external_force[0];
                 let net = [f[0], f[1], f[2] - weight];
-                let v = sim.dem.particles().velocity[0];
+                let v = sim.dem().particles().velocity[0];
                 for c in 0..3 {
                     assert!(
                         net[c].abs() <= 1e-12 * weight,
@@ -236,18 +236,18 @@ fn removed_particles_do_not_enter_d_alpha_dt() {
         let mut removed = false;
         for step in 0..200 {
             sim.step().unwrap();
-            removed |= sim.dem.particles().len() < 2;
+            removed |= sim.dem().particles().len() < 2;
             let change: f64 = sim
-                .fluid
+                .fluid()
                 .void_fraction()
                 .iter()
-                .zip(sim.fluid.void_fraction_previous())
+                .zip(sim.fluid().void_fraction_previous())
                 .map(|(a, b)| a - b)
                 .sum();
             assert!(
                 change.abs() < 1e-12,
                 "{model:?} step {step}: sum of alpha_f changes {change:e} ({} particles)",
-                sim.dem.particles().len()
+                sim.dem().particles().len()
             );
         }
         assert!(removed, "{model:?}: the fast particle was not removed");

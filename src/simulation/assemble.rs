@@ -118,11 +118,11 @@ fn unresolved(
         };
         fluid.gravity = dem.params().gravity();
         dem.fix_time_step();
-        return Ok(CoupledSimulation {
+        return Ok(CoupledSimulation::from_restored_parts(
             fluid,
             dem,
-            coupling: UnresolvedCoupling::new(settings)?,
-        });
+            UnresolvedCoupling::new(settings)?,
+        ));
     }
     dem.check_time_step()?;
     dem.fix_time_step();

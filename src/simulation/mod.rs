@@ -115,7 +115,7 @@ impl Simulation {
         match &self.physics {
             Physics::Particles(d) => Some(d),
             Physics::Fluid(_) => None,
-            Physics::Unresolved(c) => Some(&c.dem),
+            Physics::Unresolved(c) => Some(c.dem()),
             Physics::Resolved(r) => Some(r.dem()),
         }
     }
@@ -125,7 +125,7 @@ impl Simulation {
         match &mut self.physics {
             Physics::Particles(d) => Some(d),
             Physics::Fluid(_) => None,
-            Physics::Unresolved(c) => Some(&mut c.dem),
+            Physics::Unresolved(c) => Some(c.dem_mut()),
             Physics::Resolved(r) => Some(r.dem_mut()),
         }
     }
@@ -135,7 +135,7 @@ impl Simulation {
         match &self.physics {
             Physics::Particles(_) => None,
             Physics::Fluid(f) => Some(f),
-            Physics::Unresolved(c) => Some(&c.fluid),
+            Physics::Unresolved(c) => Some(c.fluid()),
             Physics::Resolved(r) => Some(r.fluid()),
         }
     }
@@ -145,7 +145,7 @@ impl Simulation {
         match &mut self.physics {
             Physics::Particles(_) => None,
             Physics::Fluid(f) => Some(f),
-            Physics::Unresolved(c) => Some(&mut c.fluid),
+            Physics::Unresolved(c) => Some(c.fluid_mut()),
             Physics::Resolved(r) => Some(r.fluid_mut()),
         }
     }
@@ -169,7 +169,7 @@ impl Simulation {
 
     /// The unresolved coupling, when `coupling.type = "unresolved"`.
     pub fn unresolved(&self) -> Option<&UnresolvedCoupling> {
-        self.coupled().map(|c| &c.coupling)
+        self.coupled().map(|c| c.coupling())
     }
 
     /// The immersed-boundary coupling (its per-particle force diagnostics), when
@@ -266,7 +266,7 @@ impl Simulation {
             }
             Physics::Unresolved(c) => {
                 if auto_dem_dt {
-                    c.dem.refit_time_step_for_coupling()?;
+                    c.dem_mut().refit_time_step_for_coupling()?;
                 }
                 c.step()
             }

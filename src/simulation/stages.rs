@@ -34,13 +34,13 @@ pub(super) fn of(physics: &Physics, fluid_seconds: f64) -> Vec<StageTime> {
         Physics::Particles(dem) => dem_stages(dem).to_vec(),
         Physics::Fluid(_) => vec![stage("fluid step", fluid_seconds)],
         Physics::Unresolved(c) => {
-            let t = c.coupling.times;
+            let t = c.coupling().times;
             let mut list = vec![
                 stage("fluid solve", t.fluid),
                 stage("void fraction", t.void_fraction),
                 stage("coupling forces", t.coupling_forces),
             ];
-            list.extend(dem_stages(&c.dem));
+            list.extend(dem_stages(c.dem()));
             list
         }
         Physics::Resolved(r) => {

@@ -100,12 +100,50 @@ fn initialise_hydrostatic_pressure(fluid: &mut FluidSolver) {
 /// The fluid, the particles and the coupling between them.
 #[derive(Debug)]
 pub struct CoupledSimulation {
-    pub fluid: FluidSolver,
-    pub dem: DemSystem,
-    pub coupling: UnresolvedCoupling,
+    fluid: FluidSolver,
+    dem: DemSystem,
+    coupling: UnresolvedCoupling,
 }
 
 impl CoupledSimulation {
+    /// The parts of a restored run, as the checkpoint left them (nothing is evaluated).
+    pub(crate) fn from_restored_parts(
+        fluid: FluidSolver,
+        dem: DemSystem,
+        coupling: UnresolvedCoupling,
+    ) -> Self {
+        Self {
+            fluid,
+            dem,
+            coupling,
+        }
+    }
+
+    /// The fluid phase.
+    pub fn fluid(&self) -> &FluidSolver {
+        &self.fluid
+    }
+
+    /// The fluid phase, mutable.
+    pub fn fluid_mut(&mut self) -> &mut FluidSolver {
+        &mut self.fluid
+    }
+
+    /// The particles.
+    pub fn dem(&self) -> &DemSystem {
+        &self.dem
+    }
+
+    /// The particles, mutable.
+    pub fn dem_mut(&mut self) -> &mut DemSystem {
+        &mut self.dem
+    }
+
+    /// The coupling state (settings, stage times, the last evaluation's force sums).
+    pub fn coupling(&self) -> &UnresolvedCoupling {
+        &self.coupling
+    }
+
     /// Couple `fluid` and `dem` with `settings`. The DEM needs a fixed time step
     /// (`TimeStep::Fixed`): the CFD step is `dem_steps_per_cfd_step * dem.dt()`. The
     /// fluid's volume averaging is set from the coupling model and its gravity from
