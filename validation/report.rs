@@ -568,7 +568,9 @@ fn series_label(s: &CaseSeries, one_metric: bool) -> String {
         format!("{} · {}", s.case, s.metric)
     };
     if let Some(p) = s.order {
-        let _ = write!(label, "  (p = {:.2})", p);
+        // `+ 0.0` turns a -0.00 (an order that rounds to zero from below) into 0.00
+        let p = (p * 100.0).round() / 100.0 + 0.0;
+        let _ = write!(label, "  (p = {p:.2})");
     }
     label
 }
