@@ -7,7 +7,7 @@
 //! never touches the solvers. Used by `ib-drag-verification`, `wall-settling` and
 //! `wake-drag`.
 
-use proppant::scene::schema::{Coupling, TimeStep};
+use proppant::scene::schema::{Coupling, FluidBoundary, InletProfile, ParticleBoundary, TimeStep};
 use proppant::scene::{build, Scene, Simulation};
 use proppant::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -140,4 +140,25 @@ pub fn relative_change(now: &[[f64; 3]], previous: &[[f64; 3]]) -> f64 {
         .flat_map(|(a, b)| (0..3).map(move |d| (a[d] - b[d]).abs()))
         .fold(0.0, f64::max);
     change / scale
+}
+
+/// Fixed spheres in a uniform stream along +x (the isolated sphere of ib-drag and the
+/// spheres of wake-drag): cells of `h`, the fluid starting at and entering with `speed`
+/// through a uniform inlet at -x, `lateral` on the four side faces. The spheres are fixed,
+/// so their particle boundary does not matter ("reflect": the DEM refuses a periodic axis
+/// shorter than 3 (d + skin), e.g. the 3 d and 4 d boxes).
+pub fn uniform_stream(scene: &mut Scene, h: f64, speed: f64, lateral: &FluidBoundary) {
+    scene.domain.particle_boundary = [ParticleBoundary::Reflect; 3];
+    if let Some(f) = scene.fluid.as_mut() {
+        f.cell_size = h;
+        f.initial_velocity = Some([speed, 0.0, 0.0]);
+        let b = &mut f.boundary;
+        b.x_min = FluidBoundary::Inlet {
+            profile: InletProfile::Uniform,
+            mean_velocity: speed,
+        };
+        for face in [&mut b.y_min, &mut b.y_max, &mut b.z_min, &mut b.z_max] {
+            *face = lateral.clone();
+        }
+    }
 }

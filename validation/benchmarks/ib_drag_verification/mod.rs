@@ -19,7 +19,7 @@ use crate::{
     SeriesStyle, Tier,
 };
 use proppant::coupling::resolved::{ForcingScheme, ParticleCoverage, MIN_CELLS_PER_DIAMETER};
-use proppant::scene::schema::{Coupling, FluidBoundary, InletProfile, ParticleBoundary};
+use proppant::scene::schema::{Coupling, FluidBoundary};
 use proppant::{Error, Result};
 use std::f64::consts::PI;
 
@@ -317,21 +317,7 @@ pub fn run_isolated_with(
         Lateral::Slip => FluidBoundary::Slip,
         Lateral::Periodic => FluidBoundary::Periodic,
     };
-    // The sphere is fixed: its particle boundary does not matter ("reflect": the DEM
-    // refuses a periodic axis shorter than 3 (d + skin)).
-    scene.domain.particle_boundary = [ParticleBoundary::Reflect; 3];
-    if let Some(f) = scene.fluid.as_mut() {
-        f.cell_size = h;
-        f.initial_velocity = Some([speed, 0.0, 0.0]);
-        let b = &mut f.boundary;
-        b.x_min = FluidBoundary::Inlet {
-            profile: InletProfile::Uniform,
-            mean_velocity: speed,
-        };
-        for face in [&mut b.y_min, &mut b.y_max, &mut b.z_min, &mut b.z_max] {
-            *face = lateral.clone();
-        }
-    }
+    resolved_scene::uniform_stream(&mut scene, h, speed, &lateral);
     scene.particles[0].positions =
         vec![[setup.upstream * diameter, 0.5 * extent[1], 0.5 * extent[2]]];
     if let Coupling::Resolved { forcing, .. } = &mut scene.coupling {

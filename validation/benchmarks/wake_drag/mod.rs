@@ -20,7 +20,7 @@ use crate::{
     SeriesStyle, Tier,
 };
 use proppant::correlations::SingleSphereDrag;
-use proppant::scene::schema::{FluidBoundary, InletProfile, ParticleBoundary};
+use proppant::scene::schema::FluidBoundary;
 use proppant::Result;
 use std::f64::consts::PI;
 
@@ -183,23 +183,11 @@ pub fn drags_in(
         Lateral::Slip => FluidBoundary::Slip,
         Lateral::Periodic => FluidBoundary::Periodic,
     };
-    // The spheres are fixed: their particle boundary does not matter ("reflect": the DEM
-    // refuses a periodic axis shorter than 3 (d + skin), e.g. the 3 d and 4 d boxes).
-    scene.domain.particle_boundary = [ParticleBoundary::Reflect; 3];
     if let Some(f) = scene.fluid.as_mut() {
         f.density = DENSITY;
         f.viscosity = VISCOSITY;
-        f.cell_size = h;
-        f.initial_velocity = Some([speed, 0.0, 0.0]);
-        let b = &mut f.boundary;
-        b.x_min = FluidBoundary::Inlet {
-            profile: InletProfile::Uniform,
-            mean_velocity: speed,
-        };
-        for face in [&mut b.y_min, &mut b.y_max, &mut b.z_min, &mut b.z_max] {
-            *face = side.clone();
-        }
     }
+    resolved_scene::uniform_stream(&mut scene, h, speed, &side);
     let mut position = vec![[wake_box.upstream * DIAMETER, 0.5 * e[1], 0.5 * e[2]]];
     if let Some(s) = spacing {
         position.push([(wake_box.upstream + s) * DIAMETER, 0.5 * e[1], 0.5 * e[2]]);
