@@ -6,7 +6,8 @@
 use super::derived::characteristic_impact_speed;
 use super::placement::{place_group, Placed};
 use super::schema::{
-    Coupling, FluidBoundary, InletProfile, ParticleBoundary, Scene, TimeStep, Wall,
+    Coupling, FluidBoundary, InitialFlow, InletProfile, ParticleBoundary, PressureSolverName,
+    Scene, TimeStep, Wall,
 };
 use crate::dem::{
     self, Boundary, DemParameters, DemSystem, Interaction, MaterialTable, ParticleInit, PlaneWall,
@@ -537,12 +538,63 @@ pub fn build_fluid(scene: &Scene, file: &str) -> Result<Option<FluidSolver>> {
     if let Some(u) = fl.initial_velocity {
         solver.set_velocity(|d, _| u[d]);
     }
-    if let Some(mask) = rough_fracture_mask(scene, &grid, file)? {
+    if fl.pressure_solver == PressureSolverName::Multigrid {
+        solver.numerics.pressure_solver = fluid::PressureSolverKind::Multigrid;
+    }
+    if let Some(InitialFlow::TaylorGreen { speed }) = fl.initial {
+        taylor_green(&mut solver, speed, d.origin, d.size[0]);
+    }
+    let mut mask = rough_fracture_mask(scene, &grid, file)?;
+    if !fl.solids.is_empty() {
+        let m = mask.get_or_insert_with(|| vec![false; grid.cells()]);
+        for k in 0..grid.nz {
+            for j in 0..grid.ny {
+                for i in 0..grid.nx {
+                    let x = grid.cell_centre(i, j, k);
+                    if fl
+                        .solids
+                        .iter()
+                        .any(|b| (0..3).all(|a| b.min[a] <= x[a] && x[a] <= b.max[a]))
+                    {
+                        m[grid.idx(i, j, k)] = true;
+                    }
+                }
+            }
+        }
+    }
+    if let Some(mask) = mask {
         solver
             .set_solid(mask)
-            .map_err(|e| in_field(file, "walls (rough-fracture)", e))?;
+            .map_err(|e| in_field(file, "walls (rough-fracture) / fluid.solids", e))?;
     }
     Ok(Some(solver))
+}
+
+/// The 2-D Taylor-Green vortex of peak speed `u0` in the x-y plane, period `length` (the
+/// domain's x length; k = 2 pi / L from `origin`): u = U sin kx cos ky,
+/// v = -U cos kx sin ky, p = rho U^2 / 4 (cos 2kx + cos 2ky) (Taylor & Green 1937; the
+/// exact pressure, so an incremental projection starts right).
+fn taylor_green(solver: &mut FluidSolver, u0: f64, origin: [f64; 3], length: f64) {
+    let g = solver.grid;
+    let k = 2.0 * std::f64::consts::PI / length;
+    solver.set_velocity(|c, x| {
+        let (kx, ky) = (k * (x[0] - origin[0]), k * (x[1] - origin[1]));
+        match c {
+            0 => u0 * kx.sin() * ky.cos(),
+            1 => -u0 * kx.cos() * ky.sin(),
+            _ => 0.0,
+        }
+    });
+    let p0 = 0.25 * solver.density() * u0 * u0;
+    for kk in 0..g.nz {
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                let c = g.cell_centre(i, j, kk);
+                let (kx, ky) = (k * (c[0] - origin[0]), k * (c[1] - origin[1]));
+                solver.p[g.idx(i, j, kk)] = p0 * ((2.0 * kx).cos() + (2.0 * ky).cos());
+            }
+        }
+    }
 }
 
 /// Bytes held by the fluid's main per-cell arrays (velocity, pressure, void fraction,
@@ -734,5 +786,105 @@ end = 0.01
         );
         let e = build_text(&empty).unwrap_err().to_string();
         assert!(e.contains("nothing to simulate"), "{e}");
+    }
+
+    /// The fluid-verification scenes (their options: moving no-slip lid, Taylor-Green
+    /// initial flow, solid boxes, pressure solver).
+    const CAVITY: &str =
+        include_str!("../../validation/benchmarks/fluid_verification/cavity_re100.toml");
+    const TAYLOR_GREEN: &str =
+        include_str!("../../validation/benchmarks/fluid_verification/taylor_green.toml");
+    const MASKED: &str =
+        include_str!("../../validation/benchmarks/fluid_verification/masked_walls_mask.toml");
+
+    #[test]
+    fn the_cavity_lid_is_a_moving_wall_and_multigrid_is_kept() {
+        let sim = build_text(CAVITY).unwrap();
+        let f = sim.fluid().unwrap();
+        assert_eq!(
+            f.boundaries().faces[3],
+            FaceBc::Wall {
+                velocity: [1.0, 0.0, 0.0]
+            }
+        );
+        assert_eq!(f.boundaries().faces[2], FaceBc::NO_SLIP);
+        assert_eq!(
+            f.numerics.pressure_solver,
+            fluid::PressureSolverKind::Multigrid
+        );
+        let auto = CAVITY.replace("pressure_solver = \"multigrid\"", "");
+        let sim = build_text(&auto).unwrap();
+        assert_eq!(
+            sim.fluid().unwrap().numerics.pressure_solver,
+            fluid::PressureSolverKind::Auto
+        );
+        let bad = CAVITY.replace("\"multigrid\"", "\"fft\"");
+        let e = build_text(&bad).unwrap_err().to_string();
+        assert!(e.contains("pressure_solver") || e.contains("fft"), "{e}");
+    }
+
+    #[test]
+    fn the_taylor_green_initial_flow_sets_velocity_and_pressure() {
+        let both =
+            TAYLOR_GREEN.replace("[fluid]\n", "[fluid]\ninitial_velocity = [1.0, 0.0, 0.0]\n");
+        let e = build_text(&both).unwrap_err().to_string();
+        assert!(
+            e.contains("fluid.initial") && e.contains("initial_velocity"),
+            "{e}"
+        );
+        let sim = build_text(TAYLOR_GREEN).unwrap();
+        let f = sim.fluid().unwrap();
+        let g = f.grid;
+        // the x face of cell (i, j): u = sin x cos y at x = i h, y = (j + 1/2) h
+        let (i, j) = (3, 5);
+        let u = f.velocity[0].get(i, j, 0);
+        let (x, y) = (i as f64 * g.h, (j as f64 + 0.5) * g.h);
+        assert!((u - x.sin() * y.cos()).abs() < 1e-15, "{u}");
+        // p = rho / 4 (cos 2x + cos 2y) at the cell centre
+        let c = g.cell_centre(i, j, 0);
+        let p = f.p[g.idx(i, j, 0)];
+        assert!(
+            (p - 0.25 * ((2.0 * c[0]).cos() + (2.0 * c[1]).cos())).abs() < 1e-15,
+            "{p}"
+        );
+        // kinetic energy of the vortex: rho/4 U^2 L^2 h (half of 1/2 rho U^2 per area)
+        let l = 2.0 * std::f64::consts::PI;
+        let ke = f.kinetic_energy() / (0.25 * l * l * g.h);
+        assert!((ke - 1.0).abs() < 1e-12, "{ke}");
+        let rect = TAYLOR_GREEN.replacen(
+            "6.283185307179586, 6.283185307179586",
+            "6.283185307179586, 3.141592653589793",
+            1,
+        );
+        let e = build_text(&rect).unwrap_err().to_string();
+        assert!(
+            e.contains("fluid.initial (taylor-green)") && e.contains("square"),
+            "{e}"
+        );
+        let slow = TAYLOR_GREEN.replace("speed = 1.0", "speed = -1.0");
+        let e = build_text(&slow).unwrap_err().to_string();
+        assert!(e.contains("fluid.initial.speed") && e.contains("-1"), "{e}");
+    }
+
+    #[test]
+    fn solid_boxes_mask_the_cells_whose_centres_they_hold() {
+        let sim = build_text(MASKED).unwrap();
+        let f = sim.fluid().unwrap();
+        let g = f.grid;
+        // 4 x 1 x 26 cells: layers k < 3 and k >= 23 solid
+        assert_eq!((g.nx, g.ny, g.nz), (4, 1, 26));
+        for k in 0..g.nz {
+            for i in 0..g.nx {
+                let solid = f.solid()[g.idx(i, 0, k)];
+                assert_eq!(solid, !(3..23).contains(&k), "cell ({i}, 0, {k})");
+            }
+        }
+        let inverted =
+            MASKED.replacen("max = [2e-4, 5e-5, 1.5e-4]", "max = [2e-4, 0.0, 1.5e-4]", 1);
+        let e = build_text(&inverted).unwrap_err().to_string();
+        assert!(
+            e.contains("fluid.solids[0]") && e.contains("min < max"),
+            "{e}"
+        );
     }
 }

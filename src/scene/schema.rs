@@ -107,7 +107,39 @@ pub struct Fluid {
     /// stream of a uniform inflow, so the run does not start from an impulsive inlet.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_velocity: Option<[f64; 3]>,
+    /// Initial flow field other than uniform (default: none; exclusive with
+    /// `initial_velocity`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialFlow>,
+    /// Solid boxes of the grid (`[[fluid.solids]]`): cells whose centre lies inside one
+    /// are solid-mask cells (no-slip walls inside the domain).
+    #[serde(default)]
+    pub solids: Vec<Region>,
+    /// Pressure solver (default `auto`: FFT where it applies, multigrid-PCG otherwise).
+    #[serde(default)]
+    pub pressure_solver: PressureSolverName,
     pub boundary: FluidBoundaries,
+}
+
+/// The fluid's initial velocity (and pressure) field.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum InitialFlow {
+    /// 2-D Taylor-Green vortex of peak speed `speed` [m/s] in the x-y plane of a square
+    /// domain side L (k = 2 pi / L from the origin): u = U sin kx cos ky, v = -U cos kx sin ky,
+    /// with its pressure p = rho U^2 / 4 (cos 2kx + cos 2ky) (Taylor & Green 1937).
+    TaylorGreen { speed: f64 },
+}
+
+/// The pressure solver of `[fluid]`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PressureSolverName {
+    /// FFT where the boundaries allow it, multigrid-PCG otherwise.
+    #[default]
+    Auto,
+    /// Always multigrid-preconditioned CG.
+    Multigrid,
 }
 
 /// Fluid boundary condition on each of the six faces.

@@ -209,6 +209,38 @@ fn validate_fluid(c: &Checker, scene: &Scene) -> Result<()> {
         if let Some(u) = fl.initial_velocity {
             c.finite3("fluid.initial_velocity", u)?;
         }
+        match fl.initial {
+            Some(_) if fl.initial_velocity.is_some() => {
+                return Err(c.err(
+                    "fluid.initial",
+                    "given with fluid.initial_velocity",
+                    "one initial flow: initial_velocity (uniform) or initial",
+                ))
+            }
+            Some(InitialFlow::TaylorGreen { speed }) => {
+                c.positive("fluid.initial.speed", speed)?;
+                if d.size[0] != d.size[1] {
+                    return Err(c.err(
+                        "fluid.initial (taylor-green)",
+                        format!("domain.size = {:?}", d.size),
+                        "a square x-y domain (size[0] = size[1], the vortex period)",
+                    ));
+                }
+            }
+            None => {}
+        }
+        for (k, b) in fl.solids.iter().enumerate() {
+            let field = format!("fluid.solids[{k}]");
+            c.finite3(&format!("{field}.min"), b.min)?;
+            c.finite3(&format!("{field}.max"), b.max)?;
+            if (0..3).any(|a| b.min[a] >= b.max[a]) {
+                return Err(c.err(
+                    &field,
+                    format!("min = {:?}, max = {:?}", b.min, b.max),
+                    "min < max on every axis",
+                ));
+            }
+        }
     }
 
     Ok(())
