@@ -3,7 +3,11 @@
 //! cavity tables of Ghia, Ghia & Shin (1982), plus masked-wall equivalence and
 //! divergence after projection, each at three or more resolutions.
 //!
-//! The case functions are public so the integration tests run the same code.
+//! Each case is a scene file of this folder (`*.toml`), built with
+//! `proppant::scene::build` at the resolution the case varies and stepped by the
+//! `Simulation` driver as `proppant run` steps it (Taylor-Green: built from its scene,
+//! stepped by `FluidSolver::step`; see the README). The case functions are public so the
+//! integration tests run the same code.
 //!
 //! Set-up, references, bars and cost: `validation/benchmarks/fluid_verification/README.md`.
 
@@ -11,11 +15,12 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::fluid::{
-    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, PressureSolverKind,
-};
+use proppant::fluid::FluidSolver;
+use proppant::scene::schema::Region;
+use proppant::scene::{Scene, Simulation};
 use proppant::{Error, Result};
 use std::f64::consts::PI;
+use std::path::Path;
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -24,6 +29,16 @@ pub const GHIA_CSV: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../reference-data/ghia1982_cavity_centrelines.csv"
 ));
+
+/// A scene file of this folder: (path from the repository root, its text).
+macro_rules! scene_file {
+    ($name:literal) => {
+        (
+            concat!("validation/benchmarks/fluid_verification/", $name),
+            include_str!($name),
+        )
+    };
+}
 
 /// What a case run returns besides its metrics.
 #[derive(Debug, Clone, Default)]
@@ -36,8 +51,46 @@ pub struct CaseResult {
     pub steps: u64,
 }
 
-fn track(worst: &mut f64, rep: &proppant::fluid::StepReport) {
-    *worst = worst.max(rep.projection.max_divergence_normalised);
+/// The case scenes of this folder (path from the repository root, text).
+const POISEUILLE_PERIODIC: (&str, &str) = scene_file!("poiseuille_periodic.toml");
+const POISEUILLE_INLET_OUTLET: (&str, &str) = scene_file!("poiseuille_inlet_outlet.toml");
+const MASKED_WALLS_BOUNDARY: (&str, &str) = scene_file!("masked_walls_boundary.toml");
+const MASKED_WALLS_MASK: (&str, &str) = scene_file!("masked_walls_mask.toml");
+const STAIRCASE_MASS: (&str, &str) = scene_file!("staircase_mass.toml");
+const TAYLOR_GREEN: (&str, &str) = scene_file!("taylor_green.toml");
+const CAVITY_RE100: (&str, &str) = scene_file!("cavity_re100.toml");
+const CAVITY_RE1000: (&str, &str) = scene_file!("cavity_re1000.toml");
+
+/// Parse a case scene, let `vary` set the resolution (the parameter the case varies),
+/// validate it again and build it as `proppant run` does.
+fn build_case(file: (&str, &str), vary: impl FnOnce(&mut Scene)) -> Result<Simulation> {
+    let (path, text) = file;
+    let mut scene = Scene::from_toml_str(text, path)?;
+    vary(&mut scene);
+    proppant::scene::validate::validate(&scene, path)?;
+    proppant::scene::build(&scene, Path::new(path))
+}
+
+/// The fluid of a built case scene.
+fn fluid(sim: &Simulation) -> Result<&FluidSolver> {
+    sim.fluid()
+        .ok_or_else(|| Error::Fault("the fluid-verification scene has no [fluid]".into()))
+}
+
+/// Whether `proppant run` would take another step (its end test, `src/scene/run.rs`).
+fn running(sim: &Simulation) -> bool {
+    sim.time() < sim.scene().time.end - 1e-6 * sim.dt()
+}
+
+/// One driver step (`Simulation::step`, the step of `proppant run`), then the largest
+/// max|div u| h / U so far: the divergence left after the step's projection over the
+/// velocity scale after it.
+fn step_tracked(sim: &mut Simulation, worst: &mut f64) -> Result<()> {
+    sim.step()?;
+    let f = fluid(sim)?;
+    let u = f.velocity_scale().max(f64::MIN_POSITIVE);
+    *worst = worst.max(f.max_divergence() * f.grid.h / u);
+    Ok(())
 }
 
 /// Centre-line value of a profile sampled at cell centres `z_k = (k + 1/2) h`:
@@ -101,25 +154,25 @@ fn poiseuille_l2(profile: &[f64], h: f64, gap: f64, offset: f64, u_mean: f64) ->
 /// to steady state (1.5 viscous times a^2/nu).
 pub fn poiseuille_periodic(cells_across: usize, progress: &dyn Progress) -> Result<CaseResult> {
     let t0 = Instant::now();
-    let (a, u_mean, re, rho) = (1e-3, 0.3, 10.0, 1000.0);
+    let (a, u_mean, re) = (1e-3, 0.3, 10.0);
     let h = a / cells_across as f64;
     let nu = u_mean * a / re;
-    let grid = Grid::new(4, 1, cells_across, h, [0.0; 3])?;
-    let mut s = FluidSolver::new(grid, Boundaries::channel_z_walls(), rho, rho * nu)?;
-    s.set_mean_velocity_forcing(Some(MeanVelocityForcing {
-        axis: 0,
-        target: u_mean,
-    }))?;
-    s.set_velocity(|d, _| if d == 0 { u_mean } else { 0.0 });
-    // the slowest zero-mean mode decays as exp(-80.8 nu t / a^2): 1.5 a^2/nu is ample
-    let t_end = 1.5 * a * a / nu;
+    // the scene (poiseuille_periodic.toml) at 4 x 1 x N cells; its end time 1.5 a^2/nu is
+    // ample: the slowest zero-mean mode decays as exp(-80.8 nu t / a^2)
+    let mut sim = build_case(POISEUILLE_PERIODIC, |sc| {
+        sc.domain.size = [4.0 * h, h, a];
+        if let Some(f) = &mut sc.fluid {
+            f.cell_size = h;
+        }
+    })?;
+    let t_end = sim.scene().time.end;
     let mut worst: f64 = 0.0;
-    while s.time < t_end {
-        let rep = s.step_adaptive()?;
-        track(&mut worst, &rep);
-        progress.update("poiseuille-periodic", s.time / t_end);
+    while running(&sim) {
+        step_tracked(&mut sim, &mut worst)?;
+        progress.update("poiseuille-periodic", sim.time() / t_end);
     }
-    let prof = profile_z(&s, None);
+    let s = fluid(&sim)?;
+    let prof = profile_z(s, None);
     let uc = centre_quadratic(&prof, h, 0.5 * a);
     let l2 = poiseuille_l2(&prof, h, a, 0.0, u_mean);
     // dp/dx of plane Poiseuille: 12 mu U / a^2 (as a forcing acceleration: 12 nu U / a^2)
@@ -171,20 +224,21 @@ pub fn poiseuille_inlet_outlet(cells_across: usize, progress: &dyn Progress) -> 
     let (a, u_mean, re, rho) = (1e-3, 0.01, 2.0, 1000.0);
     let h = a / cells_across as f64;
     let nu = u_mean * a / re;
-    let grid = Grid::new(4 * cells_across, 1, cells_across, h, [0.0; 3])?;
-    let mut b = Boundaries::channel_z_walls();
-    b.faces[0] = FaceBc::Inlet(InletProfile::Uniform(u_mean));
-    b.faces[1] = FaceBc::Outlet;
-    let mut s = FluidSolver::new(grid, b, rho, rho * nu)?;
-    s.set_velocity(|d, _| if d == 0 { u_mean } else { 0.0 });
-    let t_end = 3.0 * a * a / nu;
+    // the scene (poiseuille_inlet_outlet.toml) at 4N x 1 x N cells, to 3 a^2/nu
+    let mut sim = build_case(POISEUILLE_INLET_OUTLET, |sc| {
+        sc.domain.size = [4.0 * a, h, a];
+        if let Some(f) = &mut sc.fluid {
+            f.cell_size = h;
+        }
+    })?;
+    let t_end = sim.scene().time.end;
     let mut worst: f64 = 0.0;
-    while s.time < t_end {
-        let rep = s.step_adaptive()?;
-        track(&mut worst, &rep);
-        progress.update("poiseuille-inlet-outlet", s.time / t_end);
+    while running(&sim) {
+        step_tracked(&mut sim, &mut worst)?;
+        progress.update("poiseuille-inlet-outlet", sim.time() / t_end);
     }
-    let prof = profile_z(&s, Some(3 * cells_across));
+    let s = fluid(&sim)?;
+    let prof = profile_z(s, Some(3 * cells_across));
     let uc = centre_quadratic(&prof, h, 0.5 * a);
     let l2 = poiseuille_l2(&prof, h, a, 0.0, u_mean);
     // developed-flow pressure gradient between x = 2a and x = 3a vs 12 mu U / a^2
@@ -240,32 +294,44 @@ pub fn poiseuille_inlet_outlet(cells_across: usize, progress: &dyn Progress) -> 
 /// either by boundaries (`masked = false`) or by solid cells inside a taller box (3 solid
 /// layers below and above). Returns (flow rate per width [m^2/s], max divergence).
 pub fn body_force_channel(cells_across: usize, masked: bool) -> Result<(f64, f64, f64)> {
-    let (a, rho, nu) = (1e-3, 1000.0, 1e-5);
+    let a = 1e-3;
     let h = a / cells_across as f64;
-    let pad = if masked { 3 } else { 0 };
-    let nz = cells_across + 2 * pad;
-    let grid = Grid::new(4, 1, nz, h, [0.0; 3])?;
-    let mut s = FluidSolver::new(grid, Boundaries::channel_z_walls(), rho, rho * nu)?;
-    if masked {
-        let solid = (0..grid.cells())
-            .map(|c| {
-                let k = c / (grid.nx * grid.ny);
-                k < pad || k >= pad + cells_across
-            })
-            .collect();
-        s.set_solid(solid)?;
-    }
-    // drive: body acceleration giving u_mean = G a^2 / (12 nu) = 0.1 m/s
-    let g = 12.0 * nu * 0.1 / (a * a);
-    s.gravity = [g, 0.0, 0.0];
-    // from rest: the slowest mode decays as exp(-pi^2 nu t / a^2)
-    let t_end = 3.0 * a * a / nu;
+    // the scenes masked_walls_{boundary,mask}.toml at 4 x 1 x (N + 6) cells: 3 solid layers
+    // below and above the gap in the masked one; driven by the body acceleration
+    // G = 12 nu U / a^2 (u_mean = U = 0.1 m/s) from rest to 3 a^2/nu (the slowest mode
+    // decays as exp(-pi^2 nu t / a^2))
+    let pad = 3.0 * h;
+    let file = if masked {
+        MASKED_WALLS_MASK
+    } else {
+        MASKED_WALLS_BOUNDARY
+    };
+    let mut sim = build_case(file, |sc| {
+        let lz = if masked { a + 2.0 * pad } else { a };
+        sc.domain.size = [4.0 * h, h, lz];
+        if let Some(f) = &mut sc.fluid {
+            f.cell_size = h;
+            if masked {
+                let (x, y) = (4.0 * h, h);
+                f.solids = vec![
+                    Region {
+                        min: [0.0; 3],
+                        max: [x, y, pad],
+                    },
+                    Region {
+                        min: [0.0, 0.0, pad + a],
+                        max: [x, y, lz],
+                    },
+                ];
+            }
+        }
+    })?;
     let mut worst: f64 = 0.0;
-    while s.time < t_end {
-        let rep = s.step_adaptive()?;
-        track(&mut worst, &rep);
+    while running(&sim) {
+        step_tracked(&mut sim, &mut worst)?;
     }
-    let q = s.flow_rate(0, 0) / (grid.ny as f64 * h);
+    let s = fluid(&sim)?;
+    let q = s.flow_rate(0, 0) / (s.grid.ny as f64 * h);
     Ok((q, worst, s.time))
 }
 
@@ -304,33 +370,23 @@ pub fn masked_walls(cells_across: usize, progress: &dyn Progress) -> Result<Case
 /// must agree to round-off (mass conservation with the mask).
 pub fn staircase_mass(cells_across: usize, progress: &dyn Progress) -> Result<CaseResult> {
     let t0 = Instant::now();
-    let (a, u_mean, rho, nu) = (1e-3, 0.05, 1000.0, 1e-5);
+    let a = 1e-3;
     let h = a / cells_across as f64;
     let nx = 3 * cells_across;
-    let grid = Grid::new(nx, 2, cells_across, h, [0.0; 3])?;
-    let mut b = Boundaries::channel_z_walls();
-    b.faces[0] = FaceBc::Inlet(InletProfile::Parabolic {
-        mean_velocity: u_mean,
-    });
-    b.faces[1] = FaceBc::Outlet;
-    let mut s = FluidSolver::new(grid, b, rho, rho * nu)?;
-    let solid = (0..grid.cells())
-        .map(|c| {
-            let i = c % nx;
-            let k = c / (nx * grid.ny);
-            // a two-step staircase
-            (i >= nx / 3 && i < 2 * nx / 3 && k < cells_across / 4)
-                || (i >= nx / 3 + cells_across / 4 && i < 2 * nx / 3 && k < cells_across / 2)
-        })
-        .collect();
-    s.set_solid(solid)?;
+    // the scene staircase_mass.toml at 3N x 2 x N cells (its solid boxes in metres)
+    let mut sim = build_case(STAIRCASE_MASS, |sc| {
+        sc.domain.size = [3.0 * a, 2.0 * h, a];
+        if let Some(f) = &mut sc.fluid {
+            f.cell_size = h;
+        }
+    })?;
     let steps = 100;
     let mut worst: f64 = 0.0;
     for n in 0..steps {
-        let rep = s.step_adaptive()?;
-        track(&mut worst, &rep);
+        step_tracked(&mut sim, &mut worst)?;
         progress.update("staircase-mass", n as f64 / steps as f64);
     }
+    let s = fluid(&sim)?;
     let q: Vec<f64> = (0..=nx).map(|i| s.flow_rate(0, i)).collect();
     let q_in = q[0];
     let imbalance = q.iter().map(|v| (v - q_in).abs()).fold(0.0, f64::max) / q_in.abs();
@@ -366,9 +422,21 @@ pub fn taylor_green(
     let t0 = Instant::now();
     let n = cells_per_period;
     let h = 2.0 * PI / n as f64;
-    let (rho, nu, t_end) = (1.0, 0.1, 2.5);
-    let grid = Grid::new(n, n, 1, h, [0.0; 3])?;
-    let mut s = FluidSolver::new(grid, Boundaries::triply_periodic(), rho, rho * nu)?;
+    let (nu, t_end) = (0.1, 2.5);
+    // the scene taylor_green.toml at N x N x 1 cells (its initial velocity and pressure are
+    // the exact field at t = 0); stepped below at the CFL step, the last one shortened to
+    // end at t_end exactly, through the library (`FluidSolver::step`): the driver's auto
+    // step (`adaptive_dt`) takes the viscous limit at 64 cells and does not shorten the
+    // last step, which would change every Taylor-Green row
+    let mut sim = build_case(TAYLOR_GREEN, |sc| {
+        sc.domain.size = [2.0 * PI, 2.0 * PI, h];
+        if let Some(f) = &mut sc.fluid {
+            f.cell_size = h;
+        }
+    })?;
+    let s = sim
+        .fluid_mut()
+        .ok_or_else(|| Error::Fault("the Taylor-Green scene has no [fluid]".into()))?;
     let exact = |d: usize, x: [f64; 3], t: f64| -> f64 {
         let decay = (-2.0 * nu * t).exp();
         match d {
@@ -377,21 +445,13 @@ pub fn taylor_green(
             _ => 0.0,
         }
     };
-    s.set_velocity(|d, x| exact(d, x, 0.0));
-    // initial pressure p = rho/4 (cos 2x + cos 2y) (exact), so the incremental scheme starts right
-    for j in 0..n {
-        for i in 0..n {
-            let c = grid.cell_centre(i, j, 0);
-            s.p[grid.idx(i, j, 0)] = 0.25 * rho * ((2.0 * c[0]).cos() + (2.0 * c[1]).cos());
-        }
-    }
     let ke0 = s.kinetic_energy();
     let mut worst: f64 = 0.0;
     let mut ke_series = vec![(0.0, 1.0)];
     while s.time < t_end - 1e-12 {
         let dt = s.stable_dt(s.numerics.cfl).min(t_end - s.time);
         let rep = s.step(dt)?;
-        track(&mut worst, &rep);
+        worst = worst.max(rep.projection.max_divergence_normalised);
         ke_series.push((s.time, s.kinetic_energy() / ke0));
         progress.update("taylor-green", s.time / t_end);
     }
@@ -496,24 +556,28 @@ pub fn cavity(
     let t0 = Instant::now();
     let (u_ref, v_ref) = ghia_table(reynolds)?;
     let h = 1.0 / cells as f64;
-    let grid = Grid::new(cells, cells, 1, h, [0.0; 3])?;
-    let mut b = Boundaries::closed_box();
-    b.faces[3] = FaceBc::Wall {
-        velocity: [1.0, 0.0, 0.0],
+    // the scene cavity_re{100,1000}.toml at N x N x 1 cells (lid: a moving no-slip face;
+    // multigrid pressure)
+    let file = if reynolds >= 1000 {
+        CAVITY_RE1000
+    } else {
+        CAVITY_RE100
     };
-    b.faces[4] = FaceBc::Periodic;
-    b.faces[5] = FaceBc::Periodic;
-    let nu = 1.0 / reynolds as f64;
-    let mut s = FluidSolver::new(grid, b, 1.0, nu)?;
-    s.numerics.pressure_solver = PressureSolverKind::Multigrid;
-    // steady when the velocity changes by < 1e-6 (of the lid speed) per unit time
-    let t_max = if reynolds >= 1000 { 120.0 } else { 40.0 };
+    let mut sim = build_case(file, |sc| {
+        sc.domain.size = [1.0, 1.0, h];
+        if let Some(f) = &mut sc.fluid {
+            f.cell_size = h;
+        }
+    })?;
+    // steady when the velocity changes by < 1e-6 (of the lid speed) per unit time, or at
+    // the scene's end time
+    let t_max = sim.scene().time.end;
     let mut worst: f64 = 0.0;
-    let mut snapshot = s.velocity.clone();
+    let mut snapshot = fluid(&sim)?.velocity.clone();
     let mut next_check = 1.0;
     loop {
-        let rep = s.step_adaptive()?;
-        track(&mut worst, &rep);
+        step_tracked(&mut sim, &mut worst)?;
+        let s = fluid(&sim)?;
         if s.time >= next_check {
             let mut change: f64 = 0.0;
             for (now, before) in s.velocity.iter().zip(&snapshot).take(2) {
@@ -529,6 +593,7 @@ pub fn cavity(
         }
         progress.update(&format!("cavity-re{reynolds}"), s.time / t_max);
     }
+    let s = fluid(&sim)?;
     let z = 0.5 * h;
     let mut eu: f64 = 0.0;
     let mut ev: f64 = 0.0;
