@@ -14,25 +14,10 @@ use crate::dem::{
     RollingResistance, WallMesh, WallShape,
 };
 use crate::fluid::{self, FaceBc, FluidSolver, Grid, MeanVelocityForcing};
-use crate::simulation::Simulation;
+use crate::simulation::{BuildReport, Simulation};
 use crate::surface;
 use crate::{Error, Result};
 use std::path::{Path, PathBuf};
-
-/// What the builder allocated (reported by `proppant check` and used by tests).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct BuildReport {
-    /// Particles inserted at the start.
-    pub particle_count: usize,
-    /// Fluid cells allocated (0 without `[fluid]`).
-    pub fluid_cells: usize,
-    /// Bytes of per-particle state (the DEM arrays at build time).
-    pub particle_bytes: usize,
-    /// Bytes of per-cell fluid state (0 without `[fluid]`).
-    pub fluid_bytes: usize,
-    /// A DEM system (and with it neighbour lists) exists.
-    pub has_dem: bool,
-}
 
 /// Refuse anything this build cannot simulate, with the field that names it.
 pub(crate) fn check_available(scene: &Scene, file: &str) -> Result<()> {

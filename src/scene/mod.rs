@@ -9,8 +9,8 @@ pub mod run;
 pub mod schema;
 pub mod validate;
 
-pub use crate::simulation::Simulation;
-pub use build::{build, BuildReport};
+pub use crate::simulation::{BuildReport, Simulation};
+pub use build::build;
 pub use check::{check, CheckReport};
 pub use run::{run_scene, Progress, RunOptions, RunSummary};
 pub use schema::Scene;

@@ -2,9 +2,9 @@
 //! resolved coupling's previous rigid motions, in the versioned, CRC-checked container of
 //! [`crate::io::checkpoint`]. A restored run continues bit-identically.
 
-use super::{Physics, Simulation};
+use super::{BuildReport, Physics, Simulation};
 use crate::scene::build::{build_fluid, check_available, empty_dem, report_dem, report_fluid};
-use crate::scene::{BuildReport, Scene};
+use crate::scene::schema::Scene;
 use crate::{Error, Result};
 use std::path::{Path, PathBuf};
 

@@ -33,10 +33,24 @@ use crate::coupling::unresolved::{CoupledSimulation, UnresolvedCoupling};
 use crate::dem::DemSystem;
 use crate::fluid::FluidSolver;
 use crate::scene::schema::{Scene, TimeStep};
-use crate::scene::BuildReport;
 use crate::{Error, Result};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// What the builder allocated (reported by `proppant check` and used by tests).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BuildReport {
+    /// Particles inserted at the start.
+    pub particle_count: usize,
+    /// Fluid cells allocated (0 without `[fluid]`).
+    pub fluid_cells: usize,
+    /// Bytes of per-particle state (the DEM arrays at build time).
+    pub particle_bytes: usize,
+    /// Bytes of per-cell fluid state (0 without `[fluid]`).
+    pub fluid_bytes: usize,
+    /// A DEM system (and with it neighbour lists) exists.
+    pub has_dem: bool,
+}
 
 /// The physics of one scene: what the scene names, nothing else.
 #[derive(Debug)]
