@@ -301,6 +301,24 @@ pub struct BenchmarkResult {
 }
 
 impl BenchmarkResult {
+    /// A result of benchmark `name` with nothing recorded yet (the runner and the report's
+    /// summary reader fill it).
+    pub fn empty(name: &str, tier: Tier) -> Self {
+        Self {
+            name: name.to_string(),
+            seed_section: String::new(),
+            description: String::new(),
+            references: Vec::new(),
+            tier,
+            rows: Vec::new(),
+            resolutions: Vec::new(),
+            figures: Vec::new(),
+            notes: Vec::new(),
+            stage_seconds: Vec::new(),
+            errors: Vec::new(),
+        }
+    }
+
     pub fn passed(&self) -> bool {
         self.errors.is_empty() && self.rows.iter().all(|r| r.passed)
     }

@@ -840,19 +840,7 @@ pub fn results_from_summary(path: &Path, tier: crate::Tier) -> Result<Vec<Benchm
         let k = match results.iter().position(|r| r.name == row.benchmark) {
             Some(k) => k,
             None => {
-                results.push(BenchmarkResult {
-                    name: row.benchmark.clone(),
-                    seed_section: String::new(),
-                    description: String::new(),
-                    references: Vec::new(),
-                    tier,
-                    rows: Vec::new(),
-                    resolutions: Vec::new(),
-                    figures: Vec::new(),
-                    notes: Vec::new(),
-                    stage_seconds: Vec::new(),
-                    errors: Vec::new(),
-                });
+                results.push(BenchmarkResult::empty(&row.benchmark, tier));
                 results.len() - 1
             }
         };

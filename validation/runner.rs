@@ -60,17 +60,10 @@ impl Progress for StderrProgress {
 pub fn run_benchmark(bench: &dyn Benchmark, tier: Tier) -> BenchmarkResult {
     let resolutions = bench.resolutions(tier);
     let mut result = BenchmarkResult {
-        name: bench.name().to_string(),
         seed_section: bench.seed_section().to_string(),
         description: bench.description().to_string(),
         references: bench.references(),
-        tier,
-        rows: Vec::new(),
-        resolutions: Vec::new(),
-        figures: Vec::new(),
-        notes: Vec::new(),
-        stage_seconds: Vec::new(),
-        errors: Vec::new(),
+        ..BenchmarkResult::empty(bench.name(), tier)
     };
     let total_start = Instant::now();
     for (k, res) in resolutions.iter().enumerate() {
