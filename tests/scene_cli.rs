@@ -43,6 +43,51 @@ fn check_prints_the_derived_quantities() {
 }
 
 #[test]
+fn check_refuses_what_the_run_refuses_and_gives_a_fluid_only_step() {
+    // a periodic x axis 1 mm long holds fewer than 3 neighbour cells of a 0.5 mm grain:
+    // the run's first neighbour build refuses it, and check must say so before any run
+    let dir = std::env::temp_dir().join(format!("proppant-cli-periodic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let short = dir.join("short_periodic.toml");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/rebound_drop.toml"),
+    )
+    .unwrap()
+    .replace("size = [8e-3, 8e-3, 8e-3]", "size = [1e-3, 8e-3, 8e-3]")
+    .replace(
+        "particle_boundary = [\"reflect\", \"reflect\", \"reflect\"]",
+        "particle_boundary = [\"periodic\", \"reflect\", \"reflect\"]",
+    )
+    .replace("[[4e-3, 4e-3, 4.5e-3]]", "[[0.5e-3, 4e-3, 4.5e-3]]");
+    std::fs::write(&short, text).unwrap();
+    let short_s = short.display().to_string();
+    for cmd in ["check", "run"] {
+        let out_dir = dir.join("o").display().to_string();
+        let args: Vec<&str> = if cmd == "run" {
+            vec![cmd, &short_s, "--out", &out_dir]
+        } else {
+            vec![cmd, &short_s]
+        };
+        let (code, _, stderr) = proppant(&args);
+        assert_ne!(code, 0, "{cmd} accepted a periodic axis of 1 mm");
+        assert!(stderr.contains("periodic axis 0"), "{cmd}: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+
+    // a lid-driven cavity starts at rest: its automatic step comes from the lid speed
+    let (code, stdout, stderr) = proppant(&[
+        "check",
+        "validation/benchmarks/fluid_verification/cavity_re100.toml",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let line = stdout.lines().find(|l| l.starts_with("CFD dt")).unwrap();
+    assert!(
+        !line.contains(" inf ") && !line.contains("NO velocity"),
+        "{line}"
+    );
+}
+
+#[test]
 fn failures_exit_non_zero_with_a_message() {
     let (code, _, stderr) = proppant(&["run", "no/such/scene.toml"]);
     assert_ne!(code, 0);

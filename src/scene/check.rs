@@ -1,7 +1,7 @@
 //! `proppant check`: the quantities a user wants to see before a run — particle
 //! count, cells, Re_||, Re_p, St, and the time steps with the limit that set each.
 
-use super::build::build_dem;
+use super::build::{build_dem, build_fluid};
 use super::derived::{aperture, fluid_speed, terminal};
 use super::schema::{Coupling, Scene, TimeStep};
 use crate::correlations::{self, SettlingSphere};
@@ -66,6 +66,27 @@ pub struct CheckReport {
     pub steps_to_end: Option<f64>,
 }
 
+/// The first automatic step of a fluid-only scene, as the run takes it: the built fluid's
+/// `FluidSolver::adaptive_dt` (CFL eq 3.9 on its initial velocities, moving walls and
+/// inflow, the body-force bound and the viscous limit), which changes as the flow develops.
+fn fluid_auto_step(scene: &Scene, file: &str) -> Result<ChosenStep> {
+    let dt = build_fluid(scene, file)?.map_or(f64::INFINITY, |f| f.adaptive_dt());
+    Ok(if dt.is_finite() && dt > 0.0 {
+        ChosenStep {
+            dt,
+            limited_by: format!(
+                "auto; the fluid's first step (CFL {} on the initial flow, moving walls, inflow and body force; viscous limit), recomputed every step",
+                scene.time.cfl
+            ),
+        }
+    } else {
+        ChosenStep {
+            dt,
+            limited_by: "auto; NO velocity scale (fluid at rest, no moving wall, inflow or body force): the run will refuse it; give time.cfd_dt in seconds".to_string(),
+        }
+    })
+}
+
 fn not_applicable(why: &str) -> Derived {
     Derived::NotApplicable(why.to_string())
 }
@@ -76,7 +97,12 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
     let scene_dir = std::path::Path::new(file)
         .parent()
         .unwrap_or(std::path::Path::new(""));
-    let dem = build_dem(scene, file, scene_dir)?;
+    let mut dem = build_dem(scene, file, scene_dir)?;
+    if let Some(sys) = &mut dem {
+        // the first neighbour build, as the run's first step does it: refuses what the run
+        // would refuse there (e.g. a periodic axis shorter than 3 neighbour cells)
+        sys.rebuild_neighbors()?;
+    }
     let particle_count = dem.as_ref().map_or(0, |d| d.particles().len());
     let grid = match &scene.fluid {
         Some(fl) => Some(crate::fluid::Grid::covering(
@@ -253,6 +279,7 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
                     format!("fixed in the scene; ABOVE the {cfl_text} = {cfl_dt:.4e} s")
                 },
             },
+            (None, _, TimeStep::Auto(_)) => fluid_auto_step(scene, file)?,
             _ => ChosenStep {
                 dt: cfl_dt,
                 limited_by: format!("auto; limited by {cfl_text}"),

@@ -31,7 +31,7 @@ pub use stages::StageTime;
 use crate::coupling::resolved::IbCoupling;
 use crate::coupling::unresolved::{CoupledSimulation, UnresolvedCoupling};
 use crate::dem::DemSystem;
-use crate::fluid::FluidSolver;
+use crate::fluid::{FluidSolver, StepReport};
 use crate::scene::schema::{Scene, TimeStep};
 use crate::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -75,6 +75,8 @@ pub struct Simulation {
     physics: Physics,
     /// Wall seconds of the fluid steps of a fluid-only scene (the couplings time their own).
     fluid_seconds: f64,
+    /// The report of the last fluid step of a fluid-only scene (None before the first).
+    last_fluid_step: Option<StepReport>,
 }
 
 impl Simulation {
@@ -96,6 +98,7 @@ impl Simulation {
             report,
             physics,
             fluid_seconds: 0.0,
+            last_fluid_step: None,
         })
     }
 
@@ -244,12 +247,27 @@ impl Simulation {
 
     /// The CFD step of a fluid-only scene [s]: `time.cfd_dt`, or for `"auto"` the fluid's
     /// own automatic step (the CFL step at `time.cfl`, shortened to the explicit viscous
-    /// limit when that is within a factor 2: `FluidSolver::adaptive_dt`).
+    /// limit when that is within a factor 2: `FluidSolver::adaptive_dt`); the step that
+    /// would pass `time.end` is shortened to end there (a fluid-only run has no DEM step
+    /// that fixes its steps).
     fn fluid_dt(&self, f: &FluidSolver) -> f64 {
-        match self.scene.time.cfd_dt {
+        let dt = match self.scene.time.cfd_dt {
             TimeStep::Fixed(dt) => dt,
             TimeStep::Auto(_) => f.adaptive_dt(),
+        };
+        // (a remaining time within a millionth of a step of dt is round-off of the sum)
+        let remaining = self.scene.time.end - f.time;
+        if remaining > 0.0 && remaining < (1.0 - 1e-6) * dt {
+            remaining
+        } else {
+            dt
         }
+    }
+
+    /// The report of the last step of a fluid-only scene (CFL number, projection and
+    /// divergence, viscous iterations); None before the first step or for other scenes.
+    pub fn last_fluid_step(&self) -> Option<&StepReport> {
+        self.last_fluid_step.as_ref()
     }
 
     /// Advance by one step: a DEM step, a CFD step for a fluid-only scene, or one coupled
@@ -274,9 +292,10 @@ impl Simulation {
                     ));
                 }
                 let t0 = Instant::now();
-                let result = f.step(dt).map(|_| ());
+                let report = f.step(dt)?;
                 self.fluid_seconds += t0.elapsed().as_secs_f64();
-                result
+                self.last_fluid_step = Some(report);
+                Ok(())
             }
             Physics::Unresolved(c) => {
                 if auto_dem_dt {

@@ -83,13 +83,14 @@ fn running(sim: &Simulation) -> bool {
 }
 
 /// One driver step (`Simulation::step`, the step of `proppant run`), then the largest
-/// max|div u| h / U so far: the divergence left after the step's projection over the
-/// velocity scale after it.
+/// max|div u| h / U so far: the divergence left after the step's projection, as the
+/// step's own report gives it (`ProjectionReport::max_divergence_normalised`).
 fn step_tracked(sim: &mut Simulation, worst: &mut f64) -> Result<()> {
     sim.step()?;
-    let f = fluid(sim)?;
-    let u = f.velocity_scale().max(f64::MIN_POSITIVE);
-    *worst = worst.max(f.max_divergence() * f.grid.h / u);
+    let report = sim
+        .last_fluid_step()
+        .ok_or_else(|| Error::Fault("a fluid-verification step gave no fluid report".into()))?;
+    *worst = worst.max(report.projection.max_divergence_normalised);
     Ok(())
 }
 
@@ -424,19 +425,14 @@ pub fn taylor_green(
     let h = 2.0 * PI / n as f64;
     let (nu, t_end) = (0.1, 2.5);
     // the scene taylor_green.toml at N x N x 1 cells (its initial velocity and pressure are
-    // the exact field at t = 0); stepped below at the CFL step, the last one shortened to
-    // end at t_end exactly, through the library (`FluidSolver::step`): the driver's auto
-    // step (`adaptive_dt`) takes the viscous limit at 64 cells and does not shorten the
-    // last step, which would change every Taylor-Green row
+    // the exact field at t = 0), stepped by the driver as `proppant run` steps it: the
+    // scene's automatic step, the last one shortened to end at t_end
     let mut sim = build_case(TAYLOR_GREEN, |sc| {
         sc.domain.size = [2.0 * PI, 2.0 * PI, h];
         if let Some(f) = &mut sc.fluid {
             f.cell_size = h;
         }
     })?;
-    let s = sim
-        .fluid_mut()
-        .ok_or_else(|| Error::Fault("the Taylor-Green scene has no [fluid]".into()))?;
     let exact = |d: usize, x: [f64; 3], t: f64| -> f64 {
         let decay = (-2.0 * nu * t).exp();
         match d {
@@ -445,16 +441,18 @@ pub fn taylor_green(
             _ => 0.0,
         }
     };
-    let ke0 = s.kinetic_energy();
+    let ke0 = fluid(&sim)?.kinetic_energy();
     let mut worst: f64 = 0.0;
     let mut ke_series = vec![(0.0, 1.0)];
-    while s.time < t_end - 1e-12 {
-        let dt = s.stable_dt(s.numerics.cfl).min(t_end - s.time);
-        let rep = s.step(dt)?;
-        worst = worst.max(rep.projection.max_divergence_normalised);
-        ke_series.push((s.time, s.kinetic_energy() / ke0));
-        progress.update("taylor-green", s.time / t_end);
-    }
+    rayon::scope(|_| -> Result<()> {
+        while running(&sim) {
+            step_tracked(&mut sim, &mut worst)?;
+            ke_series.push((sim.time(), fluid(&sim)?.kinetic_energy() / ke0));
+            progress.update("taylor-green", sim.time() / t_end);
+        }
+        Ok(())
+    })?;
+    let s = fluid(&sim)?;
     let (mut num, mut den) = (0.0, 0.0);
     for d in 0..2 {
         let f = &s.velocity[d];
