@@ -142,12 +142,33 @@ pub fn relative_change(now: &[[f64; 3]], previous: &[[f64; 3]]) -> f64 {
     change / scale
 }
 
+/// Lateral boundaries of a box around fixed spheres in a stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lateral {
+    /// Free-slip walls.
+    Slip,
+    /// Periodic: with the sphere on the box axis the same flow as slip walls (the
+    /// mid-planes between periodic images are mirror planes), and the pressure
+    /// equation is solved by FFT across the stream.
+    Periodic,
+}
+
+impl Lateral {
+    /// The fluid boundary of the four side faces.
+    pub fn fluid_boundary(self) -> FluidBoundary {
+        match self {
+            Lateral::Slip => FluidBoundary::Slip,
+            Lateral::Periodic => FluidBoundary::Periodic,
+        }
+    }
+}
+
 /// Fixed spheres in a uniform stream along +x (the isolated sphere of ib-drag and the
 /// spheres of wake-drag): cells of `h`, the fluid starting at and entering with `speed`
 /// through a uniform inlet at -x, `lateral` on the four side faces. The spheres are fixed,
 /// so their particle boundary does not matter ("reflect": the DEM refuses a periodic axis
 /// shorter than 3 (d + skin), e.g. the 3 d and 4 d boxes).
-pub fn uniform_stream(scene: &mut Scene, h: f64, speed: f64, lateral: &FluidBoundary) {
+pub fn uniform_stream(scene: &mut Scene, h: f64, speed: f64, lateral: Lateral) {
     scene.domain.particle_boundary = [ParticleBoundary::Reflect; 3];
     if let Some(f) = scene.fluid.as_mut() {
         f.cell_size = h;
@@ -158,7 +179,7 @@ pub fn uniform_stream(scene: &mut Scene, h: f64, speed: f64, lateral: &FluidBoun
             mean_velocity: speed,
         };
         for face in [&mut b.y_min, &mut b.y_max, &mut b.z_min, &mut b.z_max] {
-            *face = lateral.clone();
+            *face = lateral.fluid_boundary();
         }
     }
 }

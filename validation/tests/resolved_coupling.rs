@@ -141,8 +141,9 @@ fn isolated_sphere_periodic_sides_match_slip_walls() {
     // mirror planes, so periodic sides give the slip-walled flow (the full tier uses
     // periodic sides for the FFT pressure solve).
     use proppant_validation::benchmarks::ib_drag_verification::{
-        run_isolated_with, IsolatedSetup, Lateral, ISOLATED_FULL,
+        run_isolated_with, IsolatedSetup, ISOLATED_FULL,
     };
+    use proppant_validation::setups::resolved_scene::Lateral;
     let small = IsolatedSetup {
         width: 4.0,
         upstream: 2.0,
@@ -179,8 +180,8 @@ fn isolated_sphere_periodic_sides_match_slip_walls() {
 /// the FFT pressure solve) give the slip-walled flow.
 #[test]
 fn tandem_periodic_sides_match_slip_walls() {
-    use proppant_validation::benchmarks::ib_drag_verification::Lateral;
     use proppant_validation::benchmarks::wake_drag::drags_with;
+    use proppant_validation::setups::resolved_scene::Lateral;
     use proppant_validation::Tier;
     let run = |lateral| drags_with(Tier::Quick, 8.0, Some(2.0), 1.0, lateral, 30).unwrap();
     let (periodic, slip) = (run(Lateral::Periodic), run(Lateral::Slip));

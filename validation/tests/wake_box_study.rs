@@ -7,8 +7,8 @@
 //!   cargo test --release -p proppant-validation --test wake_box_study -- --ignored --nocapture
 //! ```
 
-use proppant_validation::benchmarks::ib_drag_verification::Lateral;
 use proppant_validation::benchmarks::wake_drag::{drags_in, WakeBox};
+use proppant_validation::setups::resolved_scene::Lateral;
 
 #[test]
 #[ignore = "minutes per setting; measurements for the README"]

@@ -4,7 +4,6 @@
 //!
 //! Set-up, references, bars and cost: `validation/benchmarks/fractal_surface/README.md`.
 
-use super::fractal_profile::{psd_options, rl_options};
 use crate::figure::Heatmap;
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
@@ -12,7 +11,9 @@ use crate::{
 };
 use proppant::scene::schema::Wall;
 use proppant::scene::Scene;
-use proppant::surface::{roughness_length_dimension, HeightField, PsdEstimator};
+use proppant::surface::{
+    roughness_length_dimension, HeightField, PsdEstimator, PsdOptions, RoughnessLengthOptions,
+};
 use std::time::Instant;
 
 /// Prescribed surface dimensions (seed Table 4.8, as generated in SynFrac).
@@ -116,8 +117,9 @@ pub fn measure(
     seeds: usize,
     progress: &dyn Progress,
 ) -> proppant::Result<Vec<SurfaceCase>> {
-    let mut psd = PsdEstimator::new(n, psd_options())?;
-    let rl = rl_options();
+    // the library's estimator defaults, as fractal-profile runs them
+    let mut psd = PsdEstimator::new(n, PsdOptions::default())?;
+    let rl = RoughnessLengthOptions::default();
     let mut column = vec![0.0; n];
     let mut out = Vec::new();
     for (c, &d) in DIMENSIONS.iter().enumerate() {

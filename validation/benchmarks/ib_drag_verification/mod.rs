@@ -13,13 +13,13 @@
 use crate::setups::free_settling::{
     run_free_array, run_free_settling, FreeSettlingSetup, FULL_SIZE,
 };
-use crate::setups::resolved_scene::{self, SteadyStop};
+use crate::setups::resolved_scene::{self, Lateral, SteadyStop};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
 use proppant::coupling::resolved::{ForcingScheme, ParticleCoverage, MIN_CELLS_PER_DIAMETER};
-use proppant::scene::schema::{Coupling, FluidBoundary};
+use proppant::scene::schema::Coupling;
 use proppant::{Error, Result};
 use std::f64::consts::PI;
 
@@ -221,17 +221,6 @@ pub fn run_array_at(
     })
 }
 
-/// Lateral boundaries of the isolated-sphere box.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Lateral {
-    /// Free-slip walls.
-    Slip,
-    /// Periodic: with the sphere on the box axis the same flow as slip walls (the
-    /// mid-planes between periodic images are mirror planes), and the pressure
-    /// equation is solved by FFT across the stream.
-    Periodic,
-}
-
 /// Box and run length of an isolated-sphere run (lengths in diameters).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IsolatedSetup {
@@ -313,11 +302,7 @@ pub fn run_isolated_with(
         width_cells as f64 * h,
     ];
     scene.domain.size = extent;
-    let lateral = match setup.lateral {
-        Lateral::Slip => FluidBoundary::Slip,
-        Lateral::Periodic => FluidBoundary::Periodic,
-    };
-    resolved_scene::uniform_stream(&mut scene, h, speed, &lateral);
+    resolved_scene::uniform_stream(&mut scene, h, speed, setup.lateral);
     scene.particles[0].positions =
         vec![[setup.upstream * diameter, 0.5 * extent[1], 0.5 * extent[2]]];
     if let Coupling::Resolved { forcing, .. } = &mut scene.coupling {

@@ -13,14 +13,12 @@
 //! measurements:
 //! `validation/benchmarks/wake_drag/README.md`.
 
-use super::ib_drag_verification::Lateral;
-use crate::setups::resolved_scene::{self, SteadyStop};
+use crate::setups::resolved_scene::{self, Lateral, SteadyStop};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
 use proppant::correlations::SingleSphereDrag;
-use proppant::scene::schema::FluidBoundary;
 use proppant::Result;
 use std::f64::consts::PI;
 
@@ -179,15 +177,11 @@ pub fn drags_in(
         cells_across as f64 * h,
     ];
     scene.domain.size = e;
-    let side = match lateral {
-        Lateral::Slip => FluidBoundary::Slip,
-        Lateral::Periodic => FluidBoundary::Periodic,
-    };
     if let Some(f) = scene.fluid.as_mut() {
         f.density = DENSITY;
         f.viscosity = VISCOSITY;
     }
-    resolved_scene::uniform_stream(&mut scene, h, speed, &side);
+    resolved_scene::uniform_stream(&mut scene, h, speed, lateral);
     let mut position = vec![[wake_box.upstream * DIAMETER, 0.5 * e[1], 0.5 * e[2]]];
     if let Some(s) = spacing {
         position.push([(wake_box.upstream + s) * DIAMETER, 0.5 * e[1], 0.5 * e[2]]);
