@@ -9,8 +9,9 @@ use crate::{BenchmarkResult, Row, Tier};
 /// A row known not to meet its bar yet, with the error it was measured at and its ceiling.
 #[derive(Debug, Clone, Copy)]
 pub struct KnownFailure {
-    /// The tier whose report holds the row.
-    pub tier: Tier,
+    /// The tiers whose reports hold the row (a resolution both tiers run is the same
+    /// row in both).
+    pub tiers: &'static [Tier],
     pub benchmark: &'static str,
     pub case: &'static str,
     pub resolution: &'static str,
@@ -24,7 +25,19 @@ pub struct KnownFailure {
     pub reason: &'static str,
 }
 
+/// An entry of the quick tier only.
+pub const QUICK: &[Tier] = &[Tier::Quick];
+/// An entry of the full tier only.
+pub const FULL: &[Tier] = &[Tier::Full];
+/// An entry of a resolution both tiers run.
+pub const BOTH: &[Tier] = &[Tier::Quick, Tier::Full];
+
 impl KnownFailure {
+    /// Whether this entry is one of `tier`'s.
+    pub fn applies_to(&self, tier: Tier) -> bool {
+        self.tiers.contains(&tier)
+    }
+
     /// Whether this entry names `row`.
     pub fn matches(&self, row: &Row) -> bool {
         self.benchmark == row.benchmark
@@ -52,17 +65,7 @@ const DEM_CONTACT_T20_REASON: &str = "dt = T_contact/20 is 2.5 x the step the ti
 pub const KNOWN_FAILURES: &[KnownFailure] = &[
     // fluid-verification (helper h1): the Re 1000 cavity at 64^2.
     KnownFailure {
-        tier: Tier::Quick,
-        benchmark: "fluid-verification",
-        case: "cavity-re1000",
-        resolution: "64",
-        metric: "cavity_re1000_v_horizontal_centreline_max_abs_err_pct_of_lid",
-        measured_error: 2.003,
-        ceiling: 2.2,
-        reason: FLUID_CAVITY_64_REASON,
-    },
-    KnownFailure {
-        tier: Tier::Full,
+        tiers: BOTH,
         benchmark: "fluid-verification",
         case: "cavity-re1000",
         resolution: "64",
@@ -73,7 +76,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     },
     // dem-contact (helper h1): the default damping scheme at dt = T_contact/20.
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.051 u=0.01",
         resolution: "dt=9.8583e-6",
@@ -83,7 +86,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.3 u=0.01",
         resolution: "dt=9.8583e-6",
@@ -93,7 +96,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.5 u=0.01",
         resolution: "dt=9.8583e-6",
@@ -103,7 +106,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.051 u=0.1",
         resolution: "dt=6.2201e-6",
@@ -113,7 +116,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.3 u=0.1",
         resolution: "dt=6.2201e-6",
@@ -123,7 +126,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.5 u=0.1",
         resolution: "dt=6.2201e-6",
@@ -133,7 +136,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.051 u=1",
         resolution: "dt=3.9246e-6",
@@ -143,7 +146,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.3 u=1",
         resolution: "dt=3.9246e-6",
@@ -153,7 +156,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "wall e=0.5 u=1",
         resolution: "dt=3.9246e-6",
@@ -163,7 +166,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.051 u=0.01",
         resolution: "dt=8.5821e-6",
@@ -173,7 +176,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.3 u=0.01",
         resolution: "dt=8.5821e-6",
@@ -183,7 +186,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.5 u=0.01",
         resolution: "dt=8.5821e-6",
@@ -193,7 +196,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.051 u=0.1",
         resolution: "dt=5.4149e-6",
@@ -203,7 +206,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.3 u=0.1",
         resolution: "dt=5.4149e-6",
@@ -213,7 +216,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.5 u=0.1",
         resolution: "dt=5.4149e-6",
@@ -223,7 +226,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.051 u=1",
         resolution: "dt=3.4166e-6",
@@ -233,7 +236,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.3 u=1",
         resolution: "dt=3.4166e-6",
@@ -243,7 +246,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: BOTH,
         benchmark: "dem-contact",
         case: "pp e=0.5 u=1",
         resolution: "dt=3.4166e-6",
@@ -253,7 +256,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: DEM_CONTACT_T20_REASON,
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "fractal-surface",
         case: "D=2.1",
         resolution: "128x128",
@@ -263,7 +266,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the 1-D PSD of 128-point profiles of a Brown surface reads D_prof 0.063 low (bar: the seed's own largest error, 0.04): the grid truncates the perpendicular sum of the 2-D spectrum at Nyquist, and at 128 points the fit band (bins 4 to 0.35 Nyquist) is short; 0.033 low at 256^2, 0.010 at 512^2",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "fractal-surface",
         case: "D=2.5",
         resolution: "128x128",
@@ -273,7 +276,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as D=2.1: the PSD reads 0.056 low at 128^2 (bar 0.04), 0.027 at 256^2, 0.016 at 512^2",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "fractal-surface",
         case: "D=2.1",
         resolution: "128x128",
@@ -283,7 +286,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "roughness-length reads D_prof 0.047 high at 128^2 for the smoothest surface (bar: the seed's own largest error, 0.03); 0.038 at 256^2, 0.033 at 512^2 (gated there at 0.04)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "fractal-surface",
         case: "D=2.1",
         resolution: "256x256",
@@ -294,7 +297,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     },
     // terminal-velocity (issue 17: the seed's divided scheme gated at the seed's own errors)
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-a-difelice-divided",
         resolution: "x/d=1.67",
@@ -304,7 +307,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the seed's divided scheme with the default sampling (the scheme's own 29-point weights), Model A: 5.6 % fast at x/d = 1.67 (bar: the seed's own 1.7 %, Fig 4.2): the particle's drag reads the velocity its own reaction gave the 1-8 cells it shares (self-induced velocity ratio 0.10; the track lies on a cell face, 2 x 2 columns); the study is the benchmark's report note",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-b-difelice-divided",
         resolution: "x/d=1.67",
@@ -314,7 +317,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as Model A: 4.2 % fast at x/d = 1.67 (bar: the seed's own 1.3 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-a-difelice-divided",
         resolution: "x/d=2.5",
@@ -324,7 +327,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as at 1.67: 10.4 % fast at x/d = 2.5, the track at a cell centre (one column takes the whole reaction; self-induced ratio 0.14; bar 1.7 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-b-difelice-divided",
         resolution: "x/d=2.5",
@@ -334,7 +337,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as Model A: 8.8 % fast at x/d = 2.5 (bar 1.3 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-a-difelice-divided",
         resolution: "x/d=3.33",
@@ -344,7 +347,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as at 1.67: 6.2 % fast at the seed's mesh ratio (self-induced ratio 0.078; bar: the seed's own 1.7 % at x/d = 3.2)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-b-difelice-divided",
         resolution: "x/d=3.33",
@@ -354,7 +357,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as Model A: 5.4 % fast at x/d = 3.33 (bar: the seed's own 1.3 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-b-difelice-divided-smoothed-sampling",
         resolution: "x/d=2.5",
@@ -364,7 +367,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the divided scheme with the smoothed sampling option (Gaussian of 3 d), Model B: 1.05 % fast at x/d = 2.5 (bar 1 %); Model A 0.53 %, the other mesh ratios 0.39-0.95 %",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-a-kochhill-divided",
         resolution: "x/d=3.33",
@@ -374,7 +377,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "Koch-Hill with the seed's divided scheme, Model A: 14.1 % fast (bar: the seed's own Koch-Hill error 1.8 %, Fig 4.2): the self-induced velocity as for Di Felice, and the particle's own volume in alpha_f raises the Koch-Hill voidage factor",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-b-kochhill-divided",
         resolution: "x/d=3.33",
@@ -384,7 +387,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as Model A: Koch-Hill 13.2 % fast (bar: the seed's own 12.3 % for Model B)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-a-kochhill-divided-smoothed-sampling",
         resolution: "x/d=3.33",
@@ -394,7 +397,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "Koch-Hill with the smoothed sampling option: 21.1 % fast (bar: the seed's Koch-Hill 1.8 %); the filter removes the self-induced velocity but the Koch-Hill law itself is fast for an isolated particle at alpha_f near 1 (Di Felice with the same sampling: 0.76 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-b-kochhill-divided-smoothed-sampling",
         resolution: "x/d=3.33",
@@ -404,7 +407,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as Model A: 21.2 % fast (bar: the seed's Koch-Hill 12.3 % for Model B)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "sludge-line",
         case: "model-a-C=10",
         resolution: "x/d=3.33",
@@ -415,7 +418,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  (10.7 % slower than Richardson-Zaki, bar 8 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "sludge-line",
         case: "model-b-C=10",
         resolution: "x/d=3.33",
@@ -425,7 +428,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as model-b-mean-C=10: 13.0 % slower than Richardson-Zaki (bar 10 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "sludge-line",
         case: "model-a-C=10",
         resolution: "x/d=3.33",
@@ -438,7 +441,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  8.3 mm box (the benchmark's report note)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "sludge-line",
         case: "model-b-C=10",
         resolution: "x/d=3.33",
@@ -448,7 +451,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "as Model A: the second half of the window 36 % slower than the first (bar 3 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "sludge-line",
         case: "model-a-mean-C=10",
         resolution: "x/d=3.33",
@@ -461,7 +464,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  hindered settling, issue 17)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "sludge-line",
         case: "model-b-mean-C=10",
         resolution: "x/d=3.33",
@@ -472,7 +475,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  error is 13.4 %",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "ib-drag-verification",
         case: "array c=0.216 linear",
         resolution: "x/d=0.1",
@@ -484,7 +487,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  cuts the grid (issue 7). The default quadratic forcing passes (-1.8 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "ib-drag-verification",
         case: "array c=0.125 linear",
         resolution: "x/d=0.125",
@@ -497,7 +500,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  the README). The default quadratic forcing passes (+0.7 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "ib-drag-verification",
         case: "array c=0.216 linear",
         resolution: "x/d=0.125",
@@ -509,7 +512,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  quadratic forcing passes (+0.2 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "ib-drag-verification",
         case: "array c=0.125 linear",
         resolution: "x/d=0.0833",
@@ -522,7 +525,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  forcing passes (+0.3 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wall-settling",
         case: "stokes d/a=0.4 linear",
         resolution: "x/d=0.1136",
@@ -534,7 +537,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  (issue 7). The default quadratic forcing passes (-1.5 %)",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "isolated",
         resolution: "x/d=0.125",
@@ -544,7 +547,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the isolated sphere in the quick box (5 d x 5 d, periodic = slip sides, 3 d up- and downstream) against the unbounded FEM 1.5105 (bar 3 %): box confinement plus the diffuse interface. Box study at 8 cells/d (3 d up/down): Cd 1.885, 1.729, 1.678, 1.644, 1.639 at widths 3, 4, 5, 8, 12.5 d, so the 5 d width adds +2.4 % over 12.5 d, and the 3 d up- and downstream lengths +1.3 % (5 d width) to +2.7 % (12.5 d) over the seed's 5 d and 10 d: the quick box is +5.1 % over the seed's box (1.5967); in the seed's box at 8 cells/d the IB alone is +5.7 % (issue 26), so no box meets 3 % at 8 cells/d; falls with refinement",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "isolated",
         resolution: "x/d=0.1",
@@ -554,7 +557,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the isolated sphere in the quick box (5 d x 5 d, periodic = slip sides, 3 d up- and downstream) against the unbounded FEM 1.5105 (bar 3 %): box confinement plus the diffuse interface. Box study at 8 cells/d (3 d up/down): Cd 1.885, 1.729, 1.678, 1.644, 1.639 at widths 3, 4, 5, 8, 12.5 d, so the 5 d width adds +2.4 % over 12.5 d, and the 3 d up- and downstream lengths +1.3 % (5 d width) to +2.7 % (12.5 d) over the seed's 5 d and 10 d: the quick box is +5.1 % over the seed's box (1.5967); in the seed's box at 8 cells/d the IB alone is +5.7 % (issue 26), so no box meets 3 % at 8 cells/d; falls with refinement",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=2",
         resolution: "x/d=0.125",
@@ -564,7 +567,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=2",
         resolution: "x/d=0.125",
@@ -574,7 +577,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=2",
         resolution: "x/d=0.125",
@@ -584,7 +587,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=2",
         resolution: "x/d=0.1",
@@ -594,7 +597,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=2",
         resolution: "x/d=0.1",
@@ -604,7 +607,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=2",
         resolution: "x/d=0.1",
@@ -614,7 +617,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=3",
         resolution: "x/d=0.125",
@@ -624,7 +627,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=3",
         resolution: "x/d=0.125",
@@ -634,7 +637,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=3",
         resolution: "x/d=0.125",
@@ -644,7 +647,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=3",
         resolution: "x/d=0.1",
@@ -654,7 +657,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=3",
         resolution: "x/d=0.1",
@@ -664,7 +667,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: "the same quick box raises the leading and trailing drags alike (the trailing/isolated ratio is within 3.0-5.1 % at L/d = 2 and 3): absolute Cd 9.9-14.5 % above the FEM table (bar 5 %), the box (+5.1 % on the isolated sphere against the seed's 12.5 d box, see cd-isolated) plus the diffuse interface (+5.7 % in the seed's box, issue 26); drag-ratio-dallavalle is the trailing Cd over the Dalla Valle Cd, so it carries the trailing error",
     },
     KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "wake-drag",
         case: "L/d=3",
         resolution: "x/d=0.1",
@@ -685,7 +688,7 @@ pub fn known_failure<'a>(row: &Row, known: &'a [KnownFailure]) -> Option<&'a Kno
 pub fn check(result: &BenchmarkResult, known: &[KnownFailure]) -> Result<(), String> {
     let known: Vec<KnownFailure> = known
         .iter()
-        .filter(|k| k.tier == result.tier)
+        .filter(|k| k.applies_to(result.tier))
         .copied()
         .collect();
     let known = known.as_slice();
@@ -777,11 +780,12 @@ mod tests {
             notes: Vec::new(),
             stage_seconds: Vec::new(),
             errors: Vec::new(),
+            commit: String::new(),
         }
     }
 
     const KNOWN: &[KnownFailure] = &[KnownFailure {
-        tier: Tier::Quick,
+        tiers: QUICK,
         benchmark: "b",
         case: "known",
         resolution: "r",
@@ -820,6 +824,25 @@ mod tests {
         assert!(check(&result(vec![row("ok", 1.0, 3.0)]), KNOWN)
             .unwrap_err()
             .contains("matches no row"));
+    }
+
+    #[test]
+    fn an_entry_holds_only_in_its_own_tiers() {
+        let full = |rows| BenchmarkResult {
+            tier: Tier::Full,
+            ..result(rows)
+        };
+        // a quick-only entry does not excuse the full tier's row
+        let err = check(&full(vec![row("known", 10.5, 3.0)]), KNOWN).unwrap_err();
+        assert!(err.contains("failed row"), "{err}");
+        // an entry of both tiers holds in each, with the same ceiling
+        let both = [KnownFailure {
+            tiers: BOTH,
+            ..KNOWN[0]
+        }];
+        assert_eq!(check(&full(vec![row("known", 10.5, 3.0)]), &both), Ok(()));
+        assert_eq!(check(&result(vec![row("known", 10.5, 3.0)]), &both), Ok(()));
+        assert!(check(&full(vec![row("known", 11.5, 3.0)]), &both).is_err());
     }
 
     #[test]

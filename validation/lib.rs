@@ -298,6 +298,10 @@ pub struct BenchmarkResult {
     pub stage_seconds: Vec<(String, f64)>,
     /// Errors from resolutions that failed to run (each also makes a failed row).
     pub errors: Vec<String>,
+    /// The git commit of the code that ran (`git describe --always --dirty` at the run;
+    /// empty in results stored before the field existed).
+    #[serde(default)]
+    pub commit: String,
 }
 
 impl BenchmarkResult {
@@ -316,6 +320,7 @@ impl BenchmarkResult {
             notes: Vec::new(),
             stage_seconds: Vec::new(),
             errors: Vec::new(),
+            commit: String::new(),
         }
     }
 

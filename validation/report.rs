@@ -122,9 +122,11 @@ pub fn write_summary(path: &Path, results: &[BenchmarkResult]) -> Result<()> {
     Ok(())
 }
 
-fn git_commit() -> String {
+/// The commit of the working tree (`git describe --always --dirty`: a `-dirty` suffix when
+/// it has uncommitted changes), or "unknown" outside a git checkout.
+pub fn git_commit() -> String {
     std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
+        .args(["describe", "--always", "--dirty", "--abbrev=7"])
         .output()
         .ok()
         .filter(|o| o.status.success())
@@ -176,7 +178,20 @@ fn write_header(md: &mut String, results: &[BenchmarkResult]) {
         .sum();
     let _ = writeln!(md, "# proppant V&V report — tier `{}`\n", tier);
     let _ = writeln!(md, "| | |\n|---|---|");
-    let _ = writeln!(md, "| git commit | `{}` |", git_commit());
+    let mut ran_at: Vec<&str> = results
+        .iter()
+        .map(|r| {
+            if r.commit.is_empty() {
+                "not recorded"
+            } else {
+                r.commit.as_str()
+            }
+        })
+        .collect();
+    ran_at.sort_unstable();
+    ran_at.dedup();
+    let _ = writeln!(md, "| results of commit | `{}` |", ran_at.join("`, `"));
+    let _ = writeln!(md, "| report written at commit | `{}` |", git_commit());
     let _ = writeln!(md, "| date | {} |", utc_now());
     let _ = writeln!(md, "| tier | {} |", tier);
     let _ = writeln!(md, "| cores | {} |", cores);
@@ -288,7 +303,7 @@ fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
         };
         let ceilings: Vec<f64> = crate::gate::KNOWN_FAILURES
             .iter()
-            .filter(|k| k.tier == r.tier && k.benchmark == r.name)
+            .filter(|k| k.applies_to(r.tier) && k.benchmark == r.name)
             .map(|k| k.ceiling)
             .collect();
         let known = match ceilings.len() {
@@ -335,7 +350,7 @@ fn write_known_failures(md: &mut String, results: &[BenchmarkResult]) {
     let tier = results.first().map_or(crate::Tier::Quick, |r| r.tier);
     let known: Vec<_> = crate::gate::KNOWN_FAILURES
         .iter()
-        .filter(|k| k.tier == tier)
+        .filter(|k| k.applies_to(tier))
         .collect();
     if known.is_empty() {
         return;

@@ -63,6 +63,7 @@ pub fn run_benchmark(bench: &dyn Benchmark, tier: Tier) -> BenchmarkResult {
         seed_section: bench.seed_section().to_string(),
         description: bench.description().to_string(),
         references: bench.references(),
+        commit: crate::report::git_commit(),
         ..BenchmarkResult::empty(bench.name(), tier)
     };
     let total_start = Instant::now();

@@ -26,6 +26,10 @@ struct Cli {
     /// List the benchmarks and exit.
     #[arg(long)]
     list: bool,
+    /// Run nothing: apply the gate (with today's KNOWN_FAILURES) to the results stored in
+    /// the output directory and rewrite its report; exit 0 iff the gate passes.
+    #[arg(long)]
+    regate: bool,
 }
 
 fn main() -> ExitCode {
@@ -57,11 +61,48 @@ fn main() -> ExitCode {
     let out = cli
         .out
         .unwrap_or_else(|| PathBuf::from("reports").join(tier.as_str()));
-    let mut all_passed = true;
-    for bench in all
+    let selected = |name: &str| cli.only.is_empty() || cli.only.iter().any(|n| n == name);
+    let stored = match report::load_results(&out) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!(
+                "error: reading the stored results in {}: {e}",
+                out.display()
+            );
+            return ExitCode::from(1);
+        }
+    };
+    if cli.regate {
+        return regate(&stored, &out, tier, &selected);
+    }
+    // the expected time: what the same benchmarks took in the last run stored in `out`
+    let earlier: Vec<_> = stored
         .iter()
-        .filter(|b| cli.only.is_empty() || cli.only.iter().any(|n| n == b.name()))
-    {
+        .filter(|r| r.tier == tier && selected(&r.name))
+        .collect();
+    let expected: f64 = earlier
+        .iter()
+        .flat_map(|r| r.resolutions.iter().map(|x| x.2))
+        .sum();
+    let count = all.iter().filter(|b| selected(b.name())).count();
+    if earlier.is_empty() {
+        eprintln!(
+            "[vv] tier {}: {count} benchmark(s); no earlier run in {}, so no expected time",
+            tier.as_str(),
+            out.display()
+        );
+    } else {
+        eprintln!(
+            "[vv] tier {}: {count} benchmark(s); expected about {:.1} min ({} of them took {:.0} s in the last run stored in {})",
+            tier.as_str(),
+            expected / 60.0,
+            earlier.len(),
+            expected,
+            out.display()
+        );
+    }
+    let mut all_passed = true;
+    for bench in all.iter().filter(|b| selected(b.name())) {
         let result = runner::run_benchmark(bench.as_ref(), tier);
         let failed = report::failed_rows(&result).len();
         let verdict = gate::check(&result, gate::KNOWN_FAILURES);
@@ -82,6 +123,56 @@ fn main() -> ExitCode {
         }
     }
     println!("report written to {}", out.join("REPORT.md").display());
+    if all_passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+/// Apply the gate to the stored results of the selected benchmarks and rewrite the report.
+fn regate(
+    stored: &[proppant_validation::BenchmarkResult],
+    out: &std::path::Path,
+    tier: Tier,
+    selected: &dyn Fn(&str) -> bool,
+) -> ExitCode {
+    let chosen: Vec<_> = stored
+        .iter()
+        .filter(|r| r.tier == tier && selected(&r.name))
+        .collect();
+    if chosen.is_empty() {
+        eprintln!(
+            "error: no stored {} results to gate in {}",
+            tier.as_str(),
+            out.join("results").display()
+        );
+        return ExitCode::from(2);
+    }
+    let mut all_passed = true;
+    for result in chosen {
+        let verdict = gate::check(result, gate::KNOWN_FAILURES);
+        eprintln!(
+            "[{}] {} rows (results of commit {}); gate {}",
+            result.name,
+            result.rows.len(),
+            if result.commit.is_empty() {
+                "not recorded"
+            } else {
+                &result.commit
+            },
+            if verdict.is_ok() { "passed" } else { "FAILED" }
+        );
+        if let Err(violations) = &verdict {
+            eprintln!("{violations}");
+        }
+        all_passed &= verdict.is_ok();
+    }
+    if let Err(e) = report::rebuild(out) {
+        eprintln!("error: writing the report: {e}");
+        return ExitCode::from(1);
+    }
+    println!("report rewritten in {}", out.join("REPORT.md").display());
     if all_passed {
         ExitCode::SUCCESS
     } else {

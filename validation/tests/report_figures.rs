@@ -316,6 +316,7 @@ fn synthetic() -> BenchmarkResult {
         notes: Vec::new(),
         stage_seconds: Vec::new(),
         errors: Vec::new(),
+        commit: String::new(),
     }
 }
 
