@@ -61,6 +61,14 @@ const DEM_CONTACT_T20_REASON: &str = "dt = T_contact/20 is 2.5 x the step the ti
      damping scheme's realised e is 1.05 % (e = 0.051), 0.39 % (0.3) and 0.16 % (0.5) off there against the 0.1 % bar \
      it meets at the guard's step, T/200 and T/2000 (within 0.0011 %); LIGGGHTS' half-step scheme is 16 % off at T/20";
 
+/// Why the seed's own scheme misses the seed's errors on the single settling particle.
+const TERMINAL_SEED_SCHEME_REASON: &str = "the seed's scheme (divided void fraction, the fluid velocity and alpha_f of the cell \
+     holding the centre, CFDEM's interpolation off): 5.3-10.2 % fast at x/d = 1.67, 2.5 and 3.33 against the seed's own 1.7 % \
+     (Model A) and 1.3 % (Model B) at x/d = 3.2, Fig 4.2; it passes at 5.0 and 6.66. The drag reads the cell its own \
+     reaction accelerated (the self-induced velocity: the force of one particle lands in the 1-8 cells it shares); the \
+     kernel sampling is as fast (5.6-10.4 %), the 3 d Gaussian sampling within 1.05 %. The seed's 1.3-1.7 % is not \
+     reproduced; why (its CFDEM run's cell values, its averaging window) is the benchmark README's open question";
+
 /// The quick tier's known failures.
 pub const KNOWN_FAILURES: &[KnownFailure] = &[
     // fluid-verification (helper h1): the Re 1000 cavity at 64^2.
@@ -295,21 +303,82 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         ceiling: 3.75,
         reason: "as at 128^2: roughness-length 0.038 high at 256^2 for D = 2.1 (bar 0.03)",
     },
-    // terminal-velocity (issue 17: the seed's divided scheme gated at the seed's own errors)
+    // terminal-velocity (issue 17): the seed's scheme (divided, cell values) against the seed's own errors
     KnownFailure {
         tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-a-difelice-divided",
         resolution: "x/d=1.67",
         metric: "terminal-velocity",
-        measured_error: 5.636,
-        ceiling: 6.19,
-        reason: "the seed's divided scheme with the default sampling (the scheme's own 29-point weights), Model A: 5.6 % fast at x/d = 1.67 (bar: the seed's own 1.7 %, Fig 4.2): the particle's drag reads the velocity its own reaction gave the 1-8 cells it shares (self-induced velocity ratio 0.10; the track lies on a cell face, 2 x 2 columns); the study is the benchmark's report note",
+        measured_error: 8.052,
+        ceiling: 8.856,
+        reason: TERMINAL_SEED_SCHEME_REASON,
     },
     KnownFailure {
         tiers: QUICK,
         benchmark: "terminal-velocity",
         case: "model-b-difelice-divided",
+        resolution: "x/d=1.67",
+        metric: "terminal-velocity",
+        measured_error: 5.281,
+        ceiling: 5.809,
+        reason: TERMINAL_SEED_SCHEME_REASON,
+    },
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "terminal-velocity",
+        case: "model-a-difelice-divided",
+        resolution: "x/d=2.5",
+        metric: "terminal-velocity",
+        measured_error: 10.247,
+        ceiling: 11.271,
+        reason: TERMINAL_SEED_SCHEME_REASON,
+    },
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "terminal-velocity",
+        case: "model-b-difelice-divided",
+        resolution: "x/d=2.5",
+        metric: "terminal-velocity",
+        measured_error: 8.671,
+        ceiling: 9.537,
+        reason: TERMINAL_SEED_SCHEME_REASON,
+    },
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "terminal-velocity",
+        case: "model-a-difelice-divided",
+        resolution: "x/d=3.33",
+        metric: "terminal-velocity",
+        measured_error: 6.089,
+        ceiling: 6.697,
+        reason: TERMINAL_SEED_SCHEME_REASON,
+    },
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "terminal-velocity",
+        case: "model-b-difelice-divided",
+        resolution: "x/d=3.33",
+        metric: "terminal-velocity",
+        measured_error: 5.35,
+        ceiling: 5.88,
+        reason: TERMINAL_SEED_SCHEME_REASON,
+    },
+    // the divided scheme with the library's default kernel sampling, against the same bars
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "terminal-velocity",
+        case: "model-a-difelice-divided-kernel-sampling",
+        resolution: "x/d=1.67",
+        metric: "terminal-velocity",
+        measured_error: 5.636,
+        ceiling: 6.19,
+        reason: "the divided scheme with the library's default kernel sampling (the scheme's own 29-point weights), Model A: 5.6 % fast at x/d = 1.67 (bar: the seed's own 1.7 %, Fig 4.2): the particle's drag reads the velocity its own reaction gave the 1-8 cells it shares (self-induced velocity ratio 0.10; the track lies on a cell face, 2 x 2 columns); the study is the benchmark's report note",
+    },
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "terminal-velocity",
+        case: "model-b-difelice-divided-kernel-sampling",
         resolution: "x/d=1.67",
         metric: "terminal-velocity",
         measured_error: 4.19,
@@ -319,7 +388,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     KnownFailure {
         tiers: QUICK,
         benchmark: "terminal-velocity",
-        case: "model-a-difelice-divided",
+        case: "model-a-difelice-divided-kernel-sampling",
         resolution: "x/d=2.5",
         metric: "terminal-velocity",
         measured_error: 10.38,
@@ -329,7 +398,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     KnownFailure {
         tiers: QUICK,
         benchmark: "terminal-velocity",
-        case: "model-b-difelice-divided",
+        case: "model-b-difelice-divided-kernel-sampling",
         resolution: "x/d=2.5",
         metric: "terminal-velocity",
         measured_error: 8.842,
@@ -339,7 +408,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     KnownFailure {
         tiers: QUICK,
         benchmark: "terminal-velocity",
-        case: "model-a-difelice-divided",
+        case: "model-a-difelice-divided-kernel-sampling",
         resolution: "x/d=3.33",
         metric: "terminal-velocity",
         measured_error: 6.154,
@@ -349,7 +418,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
     KnownFailure {
         tiers: QUICK,
         benchmark: "terminal-velocity",
-        case: "model-b-difelice-divided",
+        case: "model-b-difelice-divided-kernel-sampling",
         resolution: "x/d=3.33",
         metric: "terminal-velocity",
         measured_error: 5.429,
@@ -372,9 +441,9 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         case: "model-a-kochhill-divided",
         resolution: "x/d=3.33",
         metric: "terminal-velocity",
-        measured_error: 14.1,
-        ceiling: 15.5,
-        reason: "Koch-Hill with the seed's divided scheme, Model A: 14.1 % fast (bar: the seed's own Koch-Hill error 1.8 %, Fig 4.2): the self-induced velocity as for Di Felice, and the particle's own volume in alpha_f raises the Koch-Hill voidage factor",
+        measured_error: 13.77,
+        ceiling: 15.1,
+        reason: "Koch-Hill with the seed's divided scheme (cell values), Model A: 13.8 % fast (bar: the seed's own Koch-Hill error 1.8 %, Fig 4.2): the self-induced velocity as for Di Felice, and the particle's own volume in alpha_f raises the Koch-Hill voidage factor",
     },
     KnownFailure {
         tiers: QUICK,
@@ -382,9 +451,9 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         case: "model-b-kochhill-divided",
         resolution: "x/d=3.33",
         metric: "terminal-velocity",
-        measured_error: 13.24,
-        ceiling: 14.5,
-        reason: "as Model A: Koch-Hill 13.2 % fast (bar: the seed's own 12.3 % for Model B)",
+        measured_error: 12.88,
+        ceiling: 14.1,
+        reason: "as Model A: Koch-Hill 12.9 % fast (bar: the seed's own 12.3 % for Model B)",
     },
     KnownFailure {
         tiers: QUICK,

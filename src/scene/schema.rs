@@ -352,15 +352,17 @@ pub enum CouplingModel {
     B,
 }
 
-/// How the drag samples the fluid: `kernel` (the void-fraction scheme's weights, CFDEM) or
+/// How the drag samples the fluid: `kernel` (the void-fraction scheme's weights),
 /// `smoothed` (a Gaussian of width 3 d, the self-induced velocity correction of
-/// `crate::coupling::unresolved::VelocitySampling::Smoothed`).
+/// `crate::coupling::unresolved::VelocitySampling::Smoothed`) or `cell` (the values of the
+/// cell holding the centre, CFDEM's `interpolation off`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum VelocitySampling {
     #[default]
     Kernel,
     Smoothed,
+    Cell,
 }
 
 /// The `[dem]` section: which contact law acts between particles and with walls.

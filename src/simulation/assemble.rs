@@ -35,6 +35,7 @@ pub fn unresolved_settings(scene: &Scene) -> Option<CouplingSettings> {
         velocity_sampling: match velocity_sampling {
             schema::VelocitySampling::Kernel => VelocitySampling::Kernel,
             schema::VelocitySampling::Smoothed => VelocitySampling::smoothed(),
+            schema::VelocitySampling::Cell => VelocitySampling::Cell,
         },
     })
 }

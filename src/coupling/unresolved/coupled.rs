@@ -96,6 +96,11 @@ pub enum VelocitySampling {
     /// Deviation from CFDEM, which samples the cell value (`interpolation off`) or the
     /// interpolated value at the centre (`interpolation on`), without correction.
     Smoothed { width_per_diameter: f64 },
+    /// The cell value: the fluid velocity and alpha_f of the cell holding the particle's
+    /// centre (alpha_f as the void-fraction scheme gave it), as CFDEM's drag models read
+    /// them with `interpolation off` (the seed's set-up: divided void fraction, cell
+    /// values). Like the smoothed sampling, only what the drag reads changes.
+    Cell,
 }
 
 impl VelocitySampling {
@@ -274,10 +279,16 @@ impl UnresolvedCoupling {
                     *u = fluid.velocity_at(*x);
                 }
             }
-            VelocitySampling::Smoothed { width_per_diameter } => {
+            VelocitySampling::Smoothed { .. } | VelocitySampling::Cell => {
+                let sampling_scheme = match self.settings.velocity_sampling {
+                    VelocitySampling::Smoothed { width_per_diameter } => {
+                        VoidFractionScheme::Smoothed { width_per_diameter }
+                    }
+                    _ => VoidFractionScheme::Centre,
+                };
                 self.sampling_stencils.build(
                     &domain,
-                    &VoidFractionScheme::Smoothed { width_per_diameter },
+                    &sampling_scheme,
                     dem.positions(),
                     dem.radii(),
                 )?;
@@ -305,7 +316,9 @@ impl UnresolvedCoupling {
                 };
                 self.sampled_velocity[p] = velocity;
                 let void_fraction = match self.settings.velocity_sampling {
-                    VelocitySampling::Smoothed { .. } => self.sampled_void_fraction[p],
+                    VelocitySampling::Smoothed { .. } | VelocitySampling::Cell => {
+                        self.sampled_void_fraction[p]
+                    }
                     _ => st.interpolate(alpha, p),
                 };
                 let mut at = FluidAtParticle {
@@ -538,6 +551,82 @@ mod tests {
             }
             Ok(())
         }
+    }
+
+    /// A fluid at rest but for a velocity that labels each cell (u_x = its index).
+    struct LabelledCells {
+        inner: MixedFluid,
+    }
+
+    impl FluidPhase for LabelledCells {
+        fn domain(&self) -> CouplingDomain {
+            self.inner.domain()
+        }
+        fn properties(&self) -> FluidProperties {
+            self.inner.properties()
+        }
+        fn advance(&mut self, _dt: f64) -> Result<()> {
+            Ok(())
+        }
+        fn cell_velocity(&self, cell: usize) -> [f64; 3] {
+            [cell as f64, 0.0, 0.0]
+        }
+        fn velocity_at(&self, _x: [f64; 3]) -> [f64; 3] {
+            [0.0; 3]
+        }
+        fn pressure_gradient(&self, _cell: usize) -> [f64; 3] {
+            [0.0; 3]
+        }
+        fn viscous_term(&self, _cell: usize) -> [f64; 3] {
+            [0.0; 3]
+        }
+        fn void_fraction_mut(&mut self) -> &mut [f64] {
+            self.inner.void_fraction_mut()
+        }
+        fn momentum_source_mut(&mut self) -> &mut [Vec<f64>; 3] {
+            self.inner.momentum_source_mut()
+        }
+    }
+
+    #[test]
+    fn the_cell_sampling_reads_the_centre_cell_and_the_kernel_sampling_a_mean() {
+        let grid = Grid::new(4, 4, 4, 1e-3, [0.0; 3]).unwrap();
+        let n_cells = grid.cells();
+        let mut fluid = LabelledCells {
+            inner: MixedFluid {
+                domain: CouplingDomain::new(grid, [false; 3]),
+                velocity: [0.0; 3],
+                alpha: vec![1.0; n_cells],
+                source: [vec![0.0; n_cells], vec![0.0; n_cells], vec![0.0; n_cells]],
+            },
+        };
+        // a 0.5 mm particle 0.1 mm from the x face between cells 1 and 2: the divided
+        // scheme's satellite points reach both cells
+        let centre = [1.9e-3, 1.5e-3, 1.5e-3];
+        let centre_cell = grid.idx(1, 1, 1) as f64;
+        let sampled = |sampling: VelocitySampling, fluid: &mut LabelledCells| {
+            let mut dem = FreeParticles {
+                x: vec![centre],
+                v: vec![[0.0; 3]],
+                r: vec![2.5e-4],
+                m: vec![1e-7],
+                f: vec![[0.0; 3]],
+                dt: 1e-6,
+            };
+            let mut c = UnresolvedCoupling::new(CouplingSettings {
+                velocity_sampling: sampling,
+                ..CouplingSettings::seed_default()
+            })
+            .unwrap();
+            c.evaluate(fluid, &mut dem).unwrap();
+            c.sampled_velocities()[0][0]
+        };
+        assert_eq!(sampled(VelocitySampling::Cell, &mut fluid), centre_cell);
+        let kernel = sampled(VelocitySampling::Kernel, &mut fluid);
+        assert!(
+            kernel > centre_cell && kernel < centre_cell + 1.0,
+            "the divided weights mix cells 1 and 2 along x: {kernel}"
+        );
     }
 
     #[test]

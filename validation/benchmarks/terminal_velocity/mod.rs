@@ -32,7 +32,8 @@ const FINE_TOLERANCE_PCT: f64 = 3.0;
 /// Gate: velocity standard deviation over the last half below 1 % of its mean.
 const STABILITY_TOLERANCE_PCT: f64 = 1.0;
 /// The seed's own mean errors at x_cfd/d = 3.2 (section 4.2.2.1, Fig 4.2) [%]: the bars of
-/// the seed's scheme (the divided void fraction, default sampling), Model A and B.
+/// the seed's scheme (the divided void fraction, cell values) and of its kernel-sampled
+/// variant, Model A and B.
 const SEED_DIFELICE_A_PCT: f64 = 1.7;
 const SEED_DIFELICE_B_PCT: f64 = 1.3;
 const SEED_KOCHHILL_A_PCT: f64 = 1.8;
@@ -176,18 +177,32 @@ pub struct Case {
     pub model: CouplingModel,
     pub drag: SuspensionDragLaw,
     pub scheme: VoidFractionScheme,
-    /// `Kernel` (the library default: the scheme's own weights) or `Smoothed` (the Gaussian
-    /// of width 3 d, named `-smoothed-sampling`).
+    /// `Cell` for the divided scheme (the seed's: the values of the centre's cell, CFDEM's
+    /// `interpolation off`), `Kernel` (the library default: the scheme's own weights; named
+    /// `-kernel-sampling` on the divided scheme) or `Smoothed` (the Gaussian of width 3 d,
+    /// named `-smoothed-sampling`).
     pub sampling: VelocitySampling,
 }
 
 impl Case {
+    /// The case as its scheme is published: the divided scheme with the cell values (the
+    /// seed's and CFDEM's), the centre and smoothed schemes with their own weights.
     fn new(model: CouplingModel, drag: SuspensionDragLaw, scheme: VoidFractionScheme) -> Self {
         Self {
             model,
             drag,
             scheme,
+            sampling: match scheme {
+                VoidFractionScheme::Divided => VelocitySampling::Cell,
+                _ => VelocitySampling::Kernel,
+            },
+        }
+    }
+
+    fn kernel_sampling(self) -> Self {
+        Self {
             sampling: VelocitySampling::Kernel,
+            ..self
         }
     }
 
@@ -198,7 +213,8 @@ impl Case {
         }
     }
 
-    /// `<model>-<drag>-<scheme>`, plus `-smoothed-sampling` for that option.
+    /// `<model>-<drag>-<scheme>`, plus `-kernel-sampling` / `-smoothed-sampling` for a
+    /// sampling other than the scheme's published one.
     pub fn label(&self) -> String {
         let model = match self.model {
             CouplingModel::A => "model-a",
@@ -208,9 +224,12 @@ impl Case {
             "{model}-{}-{}{}",
             self.drag.label(),
             self.scheme.label(),
-            match self.sampling {
-                VelocitySampling::Kernel => "",
-                VelocitySampling::Smoothed => "-smoothed-sampling",
+            match (self.scheme, self.sampling) {
+                (VoidFractionScheme::Divided, VelocitySampling::Cell) => "",
+                (VoidFractionScheme::Divided, VelocitySampling::Kernel) => "-kernel-sampling",
+                (_, VelocitySampling::Cell) => "-cell-sampling",
+                (_, VelocitySampling::Kernel) => "",
+                (_, VelocitySampling::Smoothed) => "-smoothed-sampling",
             }
         )
     }
@@ -225,7 +244,7 @@ impl Case {
             (
                 SuspensionDragLaw::DiFelice,
                 VoidFractionScheme::Divided,
-                VelocitySampling::Kernel,
+                VelocitySampling::Cell | VelocitySampling::Kernel,
             ) if coarse => Some(if model_a {
                 SEED_DIFELICE_A_PCT
             } else {
@@ -269,6 +288,7 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
                 for drag in [SuspensionDragLaw::DiFelice, SuspensionDragLaw::KochHill] {
                     out.push(Case::new(model, drag, VoidFractionScheme::Centre));
                     out.push(Case::new(model, drag, divided));
+                    out.push(Case::new(model, drag, divided).kernel_sampling());
                     out.push(Case::new(model, drag, divided).smoothed_sampling());
                     out.push(Case::new(model, drag, smoothed));
                 }
@@ -282,6 +302,7 @@ fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
                 // scheme (default and smoothed sampling) from 1.67 up
                 if !fine {
                     out.push(Case::new(model, difelice, divided));
+                    out.push(Case::new(model, difelice, divided).kernel_sampling());
                     out.push(Case::new(model, difelice, divided).smoothed_sampling());
                 }
                 out.push(Case::new(model, difelice, smoothed));
@@ -480,10 +501,11 @@ const NOTE: &str = "Divided scheme and the self-induced velocity. The 29 satelli
     diffusion time h^2/nu = 0.23-3.7 s) and drops at each z face (a sawtooth). Where the track \
     sits explains the non-monotone errors: the box centre lies on a cell face at x/d = 1.67 \
     (10 cells) and 5.0 (4 cells), so the force is shared by 2 x 2 columns, and at a cell \
-    centre at 2.5 (7), 3.33 (5) and 6.66 (3), one column. The seed's scheme (rows `-divided`, \
-    the library's default kernel sampling; Model A): self-induced ratio 0.10 / 0.14 / 0.078 / 0.008 / 0.016 and error 5.6 / 10.4 / \
+    centre at 2.5 (7), 3.33 (5) and 6.66 (3), one column. The divided scheme with the library's \
+    default kernel sampling (rows `-divided-kernel-sampling`; Model A): self-induced ratio 0.10 / 0.14 / 0.078 / 0.008 / 0.016 and error 5.6 / 10.4 / \
     6.2 / 0.5 / 1.3 % at x/d = 1.67 / 2.5 / 3.33 / 5.0 / 6.66 (2.5 and 5.0 measured with the \
-    quick controls outside the tier). The `-divided-smoothed-sampling` rows use the filtered \
+    quick controls outside the tier). The seed's own cell values (rows `-divided`) are as fast: \
+    8.1 / 10.2 / 6.1 / 1.1 / 1.3 % (Model A). The `-divided-smoothed-sampling` rows use the filtered \
     sampling of `VelocitySampling::Smoothed` (scene: velocity_sampling = smoothed) (drag velocity and alpha_f from a Gaussian of sigma = 3 d; \
     the force still goes back with the 29-point weights; Balachandar, Liu & Lakhote 2019): \
     ratio ~0.012 at 1.67-3.33 and 0.008 at 6.66, errors 0.4-0.95 % (2.5: 0.5 % A, 1.05 % B; \
