@@ -669,7 +669,7 @@ fn case_resolutions(tier: Tier) -> Vec<(&'static str, Vec<usize>)> {
             ("staircase-mass", vec![10, 20, 40]),
             ("taylor-green", vec![16, 32, 64, 128]),
             ("cavity-re100", vec![32, 64, 128]),
-            ("cavity-re1000", vec![64, 128, 160]),
+            ("cavity-re1000", vec![64, 128]),
         ],
     }
 }
@@ -983,7 +983,7 @@ impl Benchmark for FluidVerification {
             let rows = cavity_rows(re, cells, eu, ev, r.max_divergence_normalised, w);
             store_rows(&case, cells, &rows);
             out.measurements.extend(rows.iter().cloned());
-            if re >= 1000 && cells >= CAVITY_ORDER_FROM {
+            if re >= 1000 && cells == CAVITY_ORDER_FROM {
                 out.measurements.extend(order_rows(
                     &case,
                     cells,
@@ -1025,7 +1025,9 @@ impl Benchmark for FluidVerification {
         out.notes.push(format!(
             "Cavity rows are gated at 2 % of the lid speed from {} cells (Re 100) and {} cells (Re 1000) on; \
              the coarser Re 1000 rows are gated through the observed order of the max error from 32 to 64 cells \
-             (within 10 % of 2; from 16 cells the error is not yet asymptotic).",
+             (within 10 % of 2; from 16 cells the error is not yet asymptotic). No order is taken above 64 cells: \
+             the reference is Ghia's own 129^2 solution, so from 64 to 128 cells the error meets the reference's \
+             (the full-tier run of b1ad1b2 read orders 2.57 (u) and 0.69 (v) there, and 1.45 / -0.63 from 80 to 160).",
             cavity_gate_from(100),
             cavity_gate_from(1000)
         ));

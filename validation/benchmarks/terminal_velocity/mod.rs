@@ -277,51 +277,39 @@ impl Case {
 
 const MODELS: [CouplingModel; 2] = [CouplingModel::A, CouplingModel::B];
 
-/// The cases run at `x_over_d` in `tier`.
-fn cases(tier: Tier, x_over_d: f64) -> Vec<Case> {
+/// The cases run at `x_over_d`, the same in both tiers (the full tier runs them at the
+/// seed's time steps): at every x/d from 1.67 up Di Felice with the divided scheme (cell,
+/// kernel and smoothed sampling) and the smoothed scheme, both models; at x/d = 1.0 the
+/// smoothed scheme (both models) and the centre scheme (Model A, the seed's oscillation, a
+/// diagnostic); at x/d = 3.33 Koch-Hill with the divided scheme (cell and smoothed sampling).
+/// The full tier once ran every model x drag x scheme x sampling (96 cases): its x/d = 1.0
+/// cases alone took 45-160 s each on the shared machine, past the tier's 150 minutes.
+fn cases(x_over_d: f64) -> Vec<Case> {
     let divided = VoidFractionScheme::Divided;
     let smoothed = VoidFractionScheme::smoothed();
     let mut out = Vec::new();
-    match tier {
-        Tier::Full => {
-            for model in MODELS {
-                for drag in [SuspensionDragLaw::DiFelice, SuspensionDragLaw::KochHill] {
-                    out.push(Case::new(model, drag, VoidFractionScheme::Centre));
-                    out.push(Case::new(model, drag, divided));
-                    out.push(Case::new(model, drag, divided).kernel_sampling());
-                    out.push(Case::new(model, drag, divided).smoothed_sampling());
-                    out.push(Case::new(model, drag, smoothed));
-                }
-            }
+    let fine = x_over_d < 1.5;
+    let difelice = SuspensionDragLaw::DiFelice;
+    for model in MODELS {
+        if !fine {
+            out.push(Case::new(model, difelice, divided));
+            out.push(Case::new(model, difelice, divided).kernel_sampling());
+            out.push(Case::new(model, difelice, divided).smoothed_sampling());
         }
-        Tier::Quick => {
-            let fine = x_over_d < 1.5;
-            let difelice = SuspensionDragLaw::DiFelice;
-            for model in MODELS {
-                // the gated cases: Di Felice, the smoothed scheme everywhere, the divided
-                // scheme (default and smoothed sampling) from 1.67 up
-                if !fine {
-                    out.push(Case::new(model, difelice, divided));
-                    out.push(Case::new(model, difelice, divided).kernel_sampling());
-                    out.push(Case::new(model, difelice, divided).smoothed_sampling());
-                }
-                out.push(Case::new(model, difelice, smoothed));
-            }
-            if fine {
-                // the seed's oscillation at x/d = 1 (a diagnostic)
-                out.push(Case::new(
-                    CouplingModel::A,
-                    difelice,
-                    VoidFractionScheme::Centre,
-                ));
-            }
-            if (x_over_d - 3.33).abs() < 1e-9 {
-                for model in MODELS {
-                    let kh = Case::new(model, SuspensionDragLaw::KochHill, divided);
-                    out.push(kh);
-                    out.push(kh.smoothed_sampling());
-                }
-            }
+        out.push(Case::new(model, difelice, smoothed));
+    }
+    if fine {
+        out.push(Case::new(
+            CouplingModel::A,
+            difelice,
+            VoidFractionScheme::Centre,
+        ));
+    }
+    if (x_over_d - 3.33).abs() < 1e-9 {
+        for model in MODELS {
+            let kh = Case::new(model, SuspensionDragLaw::KochHill, divided);
+            out.push(kh);
+            out.push(kh.smoothed_sampling());
         }
     }
     out
@@ -388,7 +376,7 @@ impl Benchmark for TerminalVelocity {
             "time [s]",
             "settling speed [m/s]",
         );
-        for case in cases(tier, x_over_d) {
+        for case in cases(x_over_d) {
             let label = case.label();
             let started = std::time::Instant::now();
             let s = settling_scene(x_over_d, &case, controls)?;
