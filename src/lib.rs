@@ -22,5 +22,6 @@ pub mod io;
 pub mod scene;
 pub mod simulation;
 pub mod surface;
+pub mod sweep;
 
 pub use error::{Error, Result};

@@ -1,4 +1,5 @@
 //! The `proppant` command line: `proppant run SCENE.toml` runs a scene,
+//! `proppant sweep SWEEP.toml --out DIR` runs a parameter sweep (`proppant::sweep`),
 //! `proppant check SCENE.toml` validates it and prints derived quantities,
 //! `proppant vv` runs the V&V suite (the `proppant-vv` program of the `proppant-validation`
 //! crate in `validation/`, which this command hands over to).
@@ -40,6 +41,10 @@ enum Command {
         /// The scene (TOML).
         scene: PathBuf,
     },
+    /// Run a parameter sweep over a base scene: every case validated first, then run with a
+    /// pool of concurrent runs (resumable after a kill), or written as a Slurm job array
+    /// (--slurm); `proppant sweep collect DIR` gathers DIR/cases.csv.
+    Sweep(proppant::sweep::cli::SweepArgs),
     /// Run the verification-and-validation suite and write the report (`proppant vv --help`
     /// for its options: --tier, --only, --out, --list).
     #[command(disable_help_flag = true)]
@@ -59,6 +64,7 @@ fn main() -> ExitCode {
             restart,
         } => run(&scene, out, restart),
         Command::Check { scene } => check(&scene),
+        Command::Sweep(args) => proppant::sweep::cli::main(args),
         Command::Vv { args } => vv(&args),
     }
 }
