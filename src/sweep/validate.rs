@@ -380,8 +380,8 @@ fn derive(d: Derive, target: f64, scene: &Scene, field: &str) -> Result<f64> {
 /// Parse, validate and check one case's scene text: what `proppant check` would refuse is
 /// refused here, naming the case.
 pub(crate) fn check_case(text: &str, case: &str) -> Result<CheckValues> {
-    let scene = Scene::from_toml_str(text, case)?;
-    let report = scene::check(&scene, case)?;
+    let scene = Scene::from_toml_str(text, case).map_err(|e| name_case(e, case))?;
+    let report = scene::check(&scene, case).map_err(|e| name_case(e, case))?;
     // a fixed step `proppant check` flags as one the run will refuse is refused now
     for (field, step) in [("time.dem_dt", &report.dem_step), ("time.cfd_dt", &report.cfd_step)] {
         if let Some(s) = step {
@@ -395,6 +395,34 @@ pub(crate) fn check_case(text: &str, case: &str) -> Result<CheckValues> {
         }
     }
     Ok(CheckValues::from_report(&report))
+}
+
+/// An error of the scene code with the case named in it (the builder's refusals name the
+/// field but not the file).
+fn name_case(e: Error, case: &str) -> Error {
+    if e.to_string().contains(case) {
+        return e;
+    }
+    match e {
+        Error::InvalidInput {
+            field,
+            value,
+            allowed,
+        } => Error::InvalidInput {
+            field: format!("{case}: {field}"),
+            value,
+            allowed,
+        },
+        Error::Numerical { context, detail } => Error::Numerical {
+            context: format!("{case}: {context}"),
+            detail,
+        },
+        Error::Fault(m) => Error::Fault(format!("{case}: {m}")),
+        Error::Io { path, detail } => Error::Io {
+            path: format!("{case}: {path}"),
+            detail,
+        },
+    }
 }
 
 #[cfg(test)]
