@@ -12,6 +12,8 @@ fn every_example_builds_and_steps_through_the_driver() {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        // sweep files (`proppant sweep`) are no scenes: tests/sweep_runs.rs loads them
+        .filter(|p| !p.to_string_lossy().ends_with("_sweep.toml"))
         .collect();
     files.sort();
     assert!(files.len() >= 5, "examples: {files:?}");

@@ -95,12 +95,25 @@ values = [3e-3, 4.5e-3]
     assert_eq!(s.columns(), ["e", "h0"]);
     let cases = s.cases();
     assert_eq!(cases.len(), 6);
-    let expect = [(0.5, 3e-3), (0.5, 4.5e-3), (0.7, 3e-3), (0.7, 4.5e-3), (0.9, 3e-3), (0.9, 4.5e-3)];
+    let expect = [
+        (0.5, 3e-3),
+        (0.5, 4.5e-3),
+        (0.7, 3e-3),
+        (0.7, 4.5e-3),
+        (0.9, 3e-3),
+        (0.9, 4.5e-3),
+    ];
     for (k, (case, (e, h))) in cases.iter().zip(expect).enumerate() {
         assert_eq!(case.index(), k);
         let t = tree(case.scene_text());
-        assert_eq!(at(&t, &["materials", "0", "restitution"]).as_float(), Some(e));
-        assert_eq!(at(&t, &["particles", "0", "positions", "0", "2"]).as_float(), Some(h));
+        assert_eq!(
+            at(&t, &["materials", "0", "restitution"]).as_float(),
+            Some(e)
+        );
+        assert_eq!(
+            at(&t, &["particles", "0", "positions", "0", "2"]).as_float(),
+            Some(h)
+        );
         // [set] reached every case, and the rest of the base is untouched
         assert_eq!(at(&t, &["time", "end"]).as_float(), Some(0.02));
         assert_eq!(at(&t, &["particles", "1", "seed"]).as_integer(), Some(10));
@@ -129,7 +142,10 @@ values = [0.1, 0.2, 0.3]
     assert_eq!(s.cases().len(), 3);
     for (case, (e, mu)) in s.cases().iter().zip([(0.5, 0.1), (0.7, 0.2), (0.9, 0.3)]) {
         let t = tree(case.scene_text());
-        assert_eq!(at(&t, &["materials", "0", "restitution"]).as_float(), Some(e));
+        assert_eq!(
+            at(&t, &["materials", "0", "restitution"]).as_float(),
+            Some(e)
+        );
         assert_eq!(at(&t, &["materials", "0", "friction"]).as_float(), Some(mu));
     }
     // lists of different lengths cannot be zipped: refused naming the parameter
@@ -160,8 +176,14 @@ group = "m"
     let s = load(&dir, grouped).unwrap();
     assert_eq!(s.cases().len(), 6);
     let t = tree(s.cases()[3].scene_text());
-    assert_eq!(at(&t, &["materials", "0", "restitution"]).as_float(), Some(0.9));
-    assert_eq!(at(&t, &["materials", "0", "friction"]).as_float(), Some(0.3));
+    assert_eq!(
+        at(&t, &["materials", "0", "restitution"]).as_float(),
+        Some(0.9)
+    );
+    assert_eq!(
+        at(&t, &["materials", "0", "friction"]).as_float(),
+        Some(0.3)
+    );
     assert_eq!(
         at(&t, &["particles", "0", "positions", "0", "2"]).as_float(),
         Some(3e-3)
@@ -191,7 +213,10 @@ count = 3
         assert!(case.name().ends_with(&format!("_r{r}")), "{}", case.name());
         let t = tree(case.scene_text());
         // the random group's seed is the base's plus the replica; the explicit group has none
-        assert_eq!(at(&t, &["particles", "1", "seed"]).as_integer(), Some(10 + r));
+        assert_eq!(
+            at(&t, &["particles", "1", "seed"]).as_integer(),
+            Some(10 + r)
+        );
         assert!(t["particles"][0].get("seed").is_none());
     }
     // nothing random to vary: refused, naming replicas.seeds
@@ -306,7 +331,10 @@ fn bad_sweep_files_are_refused_naming_the_field() {
         ));
     }
     let e = load(&dir, &huge).unwrap_err().to_string();
-    assert!(e.contains("1000000 cases") && e.contains("at most 100000"), "{e}");
+    assert!(
+        e.contains("1000000 cases") && e.contains("at most 100000"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -345,15 +373,24 @@ values = [3e-3, 4.5e-3]
     assert!(!out.exists(), "a refused sweep wrote {}", out.display());
     // a value only `proppant check` refuses (a particle outside the domain, a fixed step
     // above the DEM limit) is refused up front too
-    let e = load(&dir, &sweep.replace("1.5", "0.8").replace("4.5e-3]", "9e-3]"))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("case 001_e=0.5_h0=0.009") && e.contains("particles[0]"), "{e}");
+    let e = load(
+        &dir,
+        &sweep.replace("1.5", "0.8").replace("4.5e-3]", "9e-3]"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("case 001_e=0.5_h0=0.009") && e.contains("particles[0]"),
+        "{e}"
+    );
     let e = load(
         &dir,
         "base = \"base.toml\"\n[[parameters]]\nname = \"dt\"\npath = \"time.dem_dt\"\nvalues = [1e-7, 1e-3]\n",
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("case 001_dt=0.001") && e.contains("dt") && e.contains("1e-3"), "{e}");
+    assert!(
+        e.contains("case 001_dt=0.001") && e.contains("dt") && e.contains("1e-3"),
+        "{e}"
+    );
 }

@@ -425,7 +425,10 @@ mod tests {
 
     #[test]
     fn names_are_safe_directory_names() {
-        assert_eq!(sanitize("003_e=0.5_m=sand stone/x"), "003_e=0.5_m=sand-stone-x");
+        assert_eq!(
+            sanitize("003_e=0.5_m=sand stone/x"),
+            "003_e=0.5_m=sand-stone-x"
+        );
         assert_eq!(name_value(&toml::Value::Float(4.5e-3)), "4.5e-3");
         assert_eq!(name_value(&toml::Value::Float(0.7)), "0.7");
     }

@@ -158,7 +158,10 @@ impl FieldPath {
                         let allowed = if len == 0 {
                             format!("an index into {here}, which is empty in the base scene")
                         } else {
-                            format!("an index into {here} in 0..={} (the base scene's entries)", len - 1)
+                            format!(
+                                "an index into {here} in 0..={} (the base scene's entries)",
+                                len - 1
+                            )
                         };
                         return Err(Error::invalid(field, &self.text, allowed));
                     }
@@ -168,7 +171,9 @@ impl FieldPath {
             };
             if n == last {
                 let coerced = match (&*node, value) {
-                    (toml::Value::Float(_), toml::Value::Integer(k)) => toml::Value::Float(k as f64),
+                    (toml::Value::Float(_), toml::Value::Integer(k)) => {
+                        toml::Value::Float(k as f64)
+                    }
                     (_, v) => v,
                 };
                 *node = coerced;
@@ -238,15 +243,26 @@ mod tests {
 
     #[test]
     fn refuses_bad_syntax_and_out_of_range_indices() {
-        for bad in ["", "[0]", "a..b", "a[", "a[x]", "a[0]b", ".a", "a b", "a.[0]"] {
+        for bad in [
+            "", "[0]", "a..b", "a[", "a[x]", "a[0]b", ".a", "a b", "a.[0]",
+        ] {
             assert!(FieldPath::parse(bad, "f").is_err(), "{bad:?}");
         }
         let mut t = tree();
         let p = FieldPath::parse("particles[3].seed", "f").unwrap();
-        let e = p.set(&mut t, toml::Value::Integer(1), "f").unwrap_err().to_string();
-        assert!(e.contains("particles[3].seed") && e.contains("0..=0"), "{e}");
+        let e = p
+            .set(&mut t, toml::Value::Integer(1), "f")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("particles[3].seed") && e.contains("0..=0"),
+            "{e}"
+        );
         let q = FieldPath::parse("fluid.mean_velocity.x", "f").unwrap();
-        let e = q.set(&mut t, toml::Value::Integer(1), "f").unwrap_err().to_string();
+        let e = q
+            .set(&mut t, toml::Value::Integer(1), "f")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not a table"), "{e}");
     }
 }

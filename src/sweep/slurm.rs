@@ -87,7 +87,13 @@ pub fn write_script(dir: &Path, manifest: &Manifest, options: &SlurmOptions) -> 
     let job: String = manifest
         .name()
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || "_.-".contains(c) { c } else { '-' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "_.-".contains(c) {
+                c
+            } else {
+                '-'
+            }
+        })
         .collect();
     let mut array = format!("0-{}", n.saturating_sub(1));
     if let Some(k) = options.max_concurrent {
@@ -98,7 +104,10 @@ pub fn write_script(dir: &Path, manifest: &Manifest, options: &SlurmOptions) -> 
     s.push_str(&format!("#SBATCH --job-name=proppant-{job}\n"));
     s.push_str(&format!("#SBATCH --array={array}\n"));
     s.push_str("#SBATCH --ntasks=1\n");
-    s.push_str(&format!("#SBATCH --cpus-per-task={}\n", options.threads_per_run));
+    s.push_str(&format!(
+        "#SBATCH --cpus-per-task={}\n",
+        options.threads_per_run
+    ));
     s.push_str(&format!("#SBATCH --time={}\n", options.time));
     if let Some(m) = &options.mem {
         s.push_str(&format!("#SBATCH --mem={m}\n"));

@@ -383,7 +383,10 @@ pub(crate) fn check_case(text: &str, case: &str) -> Result<CheckValues> {
     let scene = Scene::from_toml_str(text, case).map_err(|e| name_case(e, case))?;
     let report = scene::check(&scene, case).map_err(|e| name_case(e, case))?;
     // a fixed step `proppant check` flags as one the run will refuse is refused now
-    for (field, step) in [("time.dem_dt", &report.dem_step), ("time.cfd_dt", &report.cfd_step)] {
+    for (field, step) in [
+        ("time.dem_dt", &report.dem_step),
+        ("time.cfd_dt", &report.cfd_step),
+    ] {
         if let Some(s) = step {
             if s.limited_by.contains("the run will refuse it") {
                 return Err(Error::invalid(
@@ -436,10 +439,7 @@ mod tests {
              [[walls]]\ntype = \"plane\"\n[[walls]]\ntype = \"rough-fracture\"\n",
         )
         .unwrap();
-        let seeds: Vec<String> = default_seeds(&tree)
-            .iter()
-            .map(|p| p.to_string())
-            .collect();
+        let seeds: Vec<String> = default_seeds(&tree).iter().map(|p| p.to_string()).collect();
         assert_eq!(seeds, ["particles[1].seed", "walls[1].seed"]);
     }
 }
