@@ -80,6 +80,8 @@ fn a_full_grid_varies_the_first_parameter_slowest_and_puts_values_in_names_and_s
 base = "base.toml"
 [set]
 "time.end" = 0.02
+[set.output]
+every = 500
 [[parameters]]
 name = "e"
 path = "materials[0].restitution"
@@ -116,6 +118,9 @@ values = [3e-3, 4.5e-3]
         );
         // [set] reached every case, and the rest of the base is untouched
         assert_eq!(at(&t, &["time", "end"]).as_float(), Some(0.02));
+        // a [set] table is merged into the scene's, not put in its place
+        assert_eq!(at(&t, &["output", "every"]).as_integer(), Some(500));
+        assert_eq!(at(&t, &["output", "vtk"]).as_bool(), Some(false));
         assert_eq!(at(&t, &["particles", "1", "seed"]).as_integer(), Some(10));
         assert_eq!(case.values(), [format!("{e}"), format!("{h}")]);
     }
@@ -327,7 +332,7 @@ fn bad_sweep_files_are_refused_naming_the_field() {
     ] {
         huge.push_str(&format!(
             "[[parameters]]\npath = \"{path}\"\nvalues = [{}]\n",
-            vec!["0.1"; 10].join(",")
+            ["0.1"; 10].join(",")
         ));
     }
     let e = load(&dir, &huge).unwrap_err().to_string();

@@ -88,7 +88,7 @@ fn exe() -> Result<PathBuf> {
 fn dispatch(args: SweepArgs) -> Result<()> {
     match &args.action {
         Some(Action::Collect { dir }) => {
-            let s = collect::collect(&dir)?;
+            let s = collect::collect(dir)?;
             println!(
                 "{}: {} cases, {} done, {} failed, {} not finished",
                 s.table.display(),
@@ -113,7 +113,7 @@ fn dispatch(args: SweepArgs) -> Result<()> {
                     })?
                 }
             };
-            slurm::run_task(&dir, index, &exe()?)
+            slurm::run_task(dir, index, &exe()?)
         }
         None => {
             let (Some(file), Some(out)) = (args.file.clone(), args.out.clone()) else {

@@ -132,10 +132,25 @@ impl Manifest {
             path: path.display().to_string(),
             detail: format!("{e} (is {} a sweep directory?)", dir.display()),
         })?;
-        toml::from_str(&text).map_err(|e| Error::Io {
+        let manifest: Manifest = toml::from_str(&text).map_err(|e| Error::Io {
             path: path.display().to_string(),
             detail: format!("not a sweep manifest: {}", e.to_string().trim()),
-        })
+        })?;
+        // case names are directory names inside the sweep directory, nothing else
+        for (k, c) in manifest.cases.iter().enumerate() {
+            let plain = c
+                .name
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b"._+=-".contains(&b));
+            if c.index != k || !plain || c.name.is_empty() || c.name.starts_with('.') {
+                return Err(Error::invalid(
+                    format!("{}: cases[{k}]", path.display()),
+                    format!("index {} name {:?}", c.index, c.name),
+                    format!("index {k} and a plain directory name (letters, digits, ._+=-, not starting with .)"),
+                ));
+            }
+        }
+        Ok(manifest)
     }
 
     pub(crate) fn write(&self, dir: &Path) -> Result<()> {

@@ -37,7 +37,9 @@ pub(crate) fn check_sweep_file(
     label: &str,
 ) -> Result<Checked> {
     let mut tree = base.clone();
-    for (key, value) in &spec.set {
+    let mut set = Vec::new();
+    flatten("", &spec.set, &mut set);
+    for (key, value) in &set {
         let field = format!("{label}: set.{key:?}");
         let p = FieldPath::parse(key, &field)?;
         p.set(&mut tree, value.clone(), &field)?;
@@ -87,7 +89,7 @@ pub(crate) fn check_sweep_file(
                 "a path no other parameter sets",
             ));
         }
-        if spec.set.contains_key(&ps.path) {
+        if set.iter().any(|(k, _)| *k == ps.path) {
             return Err(Error::invalid(
                 field("path"),
                 &ps.path,
@@ -115,7 +117,7 @@ pub(crate) fn check_sweep_file(
     let replicas = replicas(spec, &tree, &parameters, label)?;
     let mut total: usize = replicas.len();
     for (_, len) in &axes {
-        total = total.checked_mul(*len).unwrap_or(usize::MAX);
+        total = total.saturating_mul(*len);
     }
     if total > MAX_CASES {
         return Err(Error::invalid(
@@ -131,6 +133,22 @@ pub(crate) fn check_sweep_file(
         replicas,
         total,
     })
+}
+
+/// `[set]` as (path, value) pairs: a table is merged key by key (`[set.output] vtk = false`
+/// is `"output.vtk" = false`), not put in place of the scene's table.
+fn flatten(prefix: &str, table: &toml::Table, out: &mut Vec<(String, toml::Value)>) {
+    for (key, value) in table {
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        match value {
+            toml::Value::Table(t) => flatten(&path, t, out),
+            v => out.push((path, v.clone())),
+        }
+    }
 }
 
 fn reserved_or_taken(name: &str, taken: &[String], field: &str) -> Result<()> {
