@@ -429,7 +429,8 @@ mod tests {
             sanitize("003_e=0.5_m=sand stone/x"),
             "003_e=0.5_m=sand-stone-x"
         );
-        assert_eq!(name_value(&toml::Value::Float(4.5e-3)), "4.5e-3");
+        assert_eq!(name_value(&toml::Value::Float(4.5e-5)), "4.5e-5");
+        assert_eq!(name_value(&toml::Value::Float(4.5e-3)), "0.0045");
         assert_eq!(name_value(&toml::Value::Float(0.7)), "0.7");
     }
 }
