@@ -13,7 +13,9 @@ use proppant::coupling::resolved::{
     impose_rigid_velocity, pressure_force, step_free_spheres, FreeSphere, FreeSphereBuffers,
     IbCoupling, MacLayouts, ParticleCoverage, RigidMotion,
 };
-use proppant::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
+use proppant::fluid::{
+    Boundaries, FluidSolver, Grid, MeanVelocityForcing, Numerics, ViscousScheme,
+};
 use std::time::Duration;
 
 fn ib_per_particle(c: &mut Criterion) {
@@ -63,8 +65,13 @@ fn resolved_step_64_particles(c: &mut Criterion) {
     let d = 10.0 * h;
     let grid = Grid::new(n, n, n, h, [0.0; 3]).unwrap();
     let mut fluid = FluidSolver::new(grid, Boundaries::triply_periodic(), 1000.0, 0.003).unwrap();
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
-    fluid.numerics.check_direct_solve = false;
+    fluid
+        .set_numerics(Numerics {
+            viscous_scheme: ViscousScheme::Explicit,
+            check_direct_solve: false,
+            ..*fluid.numerics()
+        })
+        .unwrap();
     fluid
         .set_mean_velocity_forcing(Some(MeanVelocityForcing {
             axis: 2,

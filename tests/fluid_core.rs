@@ -19,7 +19,7 @@ fn forced_channel(cells_across: usize, u_mean: f64, reynolds: f64) -> FluidSolve
     s.set_velocity(|d, _| if d == 0 { u_mean } else { 0.0 });
     // about 6 viscous times a^2 / nu
     let t_end = 6.0 * a * a / nu;
-    while s.time < t_end {
+    while s.time() < t_end {
         let rep = s.step_adaptive().unwrap();
         assert!(rep.projection.max_divergence_normalised < 1e-8, "{rep:?}");
     }
@@ -32,7 +32,7 @@ fn periodic_forced_poiseuille_centreline() {
     let s = forced_channel(20, u_mean, 10.0);
     let a = 1e-3;
     // quadratic through the 4 central faces (the discrete profile is a parabola)
-    let uc = s.velocity_at([0.5e-3, 0.5e-3 * s.grid.h, 0.5 * a])[0];
+    let uc = s.velocity_at([0.5e-3, 0.5e-3 * s.grid().h, 0.5 * a])[0];
     let err = (uc / (1.5 * u_mean) - 1.0).abs();
     eprintln!(
         "centreline {uc} ratio {} G {}",

@@ -3,7 +3,8 @@
 //! solutions and Ghia's table is the `fluid-verification` benchmark.)
 
 use proppant::fluid::{
-    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, VolumeAveraging,
+    Boundaries, FaceBc, FluidSolver, Grid, InletProfile, MeanVelocityForcing, Numerics,
+    VolumeAveraging,
 };
 use proptest::prelude::*;
 
@@ -17,7 +18,7 @@ fn channel(cells: usize, nx: usize, nu: f64) -> FluidSolver {
 }
 
 fn run_to(s: &mut FluidSolver, t_end: f64) {
-    while s.time < t_end {
+    while s.time() < t_end {
         let rep = s.step_adaptive().unwrap();
         assert!(rep.projection.max_divergence_normalised <= 1e-8, "{rep:?}");
     }
@@ -27,7 +28,7 @@ fn run_to(s: &mut FluidSolver, t_end: f64) {
 fn fixed_dt_breaking_the_cfl_bound_is_refused() {
     let mut s = channel(10, 4, 1e-5);
     s.set_velocity(|d, _| if d == 0 { 0.3 } else { 0.0 });
-    let limit = s.stable_dt(s.numerics.cfl);
+    let limit = s.stable_dt(s.numerics().cfl);
     let e = s.step(3.0 * limit).unwrap_err().to_string();
     assert!(e.contains("dt") && e.contains("CFL"), "{e}");
     s.step(0.9 * limit).unwrap();
@@ -49,10 +50,36 @@ fn bad_inputs_are_refused_with_the_field_named() {
         .to_string()
         .contains("solid"));
     assert!(s.set_solid(vec![true; 64]).is_err());
-    s.numerics.cfl = 1.5;
-    assert!(s.step(1e-6).unwrap_err().to_string().contains("cfl"));
-    s.numerics.cfl = 0.5;
-    s.volume_averaging = VolumeAveraging::ModelA;
+    let bad_cfl = Numerics {
+        cfl: 1.5,
+        ..*s.numerics()
+    };
+    assert!(s
+        .set_numerics(bad_cfl)
+        .unwrap_err()
+        .to_string()
+        .contains("numerics.cfl"));
+    let bad_tolerance = Numerics {
+        viscous_tolerance: f64::NAN,
+        ..*s.numerics()
+    };
+    assert!(s
+        .set_numerics(bad_tolerance)
+        .unwrap_err()
+        .to_string()
+        .contains("numerics.viscous_tolerance"));
+    assert_eq!(
+        s.numerics().cfl,
+        0.5,
+        "a refused setting leaves the numerics"
+    );
+    assert!(s
+        .set_gravity([0.0, f64::INFINITY, 0.0])
+        .unwrap_err()
+        .to_string()
+        .contains("fluid.gravity"));
+    assert_eq!(s.gravity(), [0.0; 3]);
+    s.set_volume_averaging(VolumeAveraging::ModelA);
     s.void_fraction_mut()[3] = 0.0;
     assert!(s
         .step(1e-6)
@@ -82,12 +109,12 @@ fn volume_averaged_models_with_uniform_void_fraction() {
     let nu = 1e-5;
     let flow = |model: VolumeAveraging, alpha: f64| {
         let mut s = channel(10, 2, nu);
-        s.volume_averaging = model;
+        s.set_volume_averaging(model);
         s.void_fraction_mut().iter_mut().for_each(|a| *a = alpha);
         s.void_fraction_previous_mut()
             .iter_mut()
             .for_each(|a| *a = alpha);
-        s.gravity = [12.0 * nu * 0.05 / 1e-6, 0.0, 0.0];
+        s.set_gravity([12.0 * nu * 0.05 / 1e-6, 0.0, 0.0]).unwrap();
         run_to(&mut s, 3.0 * 1e-6 / nu);
         s.flow_rate(0, 0)
     };
@@ -106,7 +133,7 @@ fn changing_void_fraction_enters_continuity() {
         let l = 1e-2;
         let grid = Grid::new(n, n, n, l / n as f64, [0.0; 3]).unwrap();
         let mut s = FluidSolver::new(grid, Boundaries::triply_periodic(), RHO, 1e-3).unwrap();
-        s.volume_averaging = model;
+        s.set_volume_averaging(model);
         s.void_fraction_previous_mut()
             .iter_mut()
             .for_each(|a| *a = 0.8);
@@ -140,7 +167,7 @@ fn momentum_source_acts_as_a_body_force_density() {
     let nu = 1e-5;
     let g = 12.0 * nu * 0.05 / 1e-6;
     let mut a = channel(10, 2, nu);
-    a.gravity = [g, 0.0, 0.0];
+    a.set_gravity([g, 0.0, 0.0]).unwrap();
     let mut b = channel(10, 2, nu);
     b.momentum_source_mut()[0]
         .iter_mut()
@@ -171,7 +198,7 @@ fn poiseuille_diagnostics_balance() {
         (tau[0] / tau_wall - 1.0).abs() < 0.01,
         "{tau:?} vs {tau_wall}"
     );
-    let centre = s.grid.idx(1, 0, 10);
+    let centre = s.grid().idx(1, 0, 10);
     let visc = s.viscous_term(centre);
     assert!(
         (visc[0] / (-RHO * g) - 1.0).abs() < 1e-6,
@@ -183,11 +210,11 @@ fn poiseuille_diagnostics_balance() {
     assert!(s.wall_shear_stress(0, 0).is_none(), "x faces are periodic");
     // KE of the discrete profile and the flow rate through every plane
     let q0 = s.flow_rate(0, 0);
-    assert!((q0 / (0.3 * 1e-3 * s.grid.h) - 1.0).abs() < 1e-9);
-    assert!(s.kinetic_energy() > 0.5 * RHO * 0.3 * 0.3 * 4.0 * s.grid.h * 1e-3 * s.grid.h);
+    assert!((q0 / (0.3 * 1e-3 * s.grid().h) - 1.0).abs() < 1e-9);
+    assert!(s.kinetic_energy() > 0.5 * RHO * 0.3 * 0.3 * 4.0 * s.grid().h * 1e-3 * s.grid().h);
     let drop = s.pressure_drop_x();
     assert!(
-        (drop / (RHO * g * 4.0 * s.grid.h) - 1.0).abs() < 1e-6,
+        (drop / (RHO * g * 4.0 * s.grid().h) - 1.0).abs() < 1e-6,
         "{drop}"
     );
 }
@@ -229,7 +256,7 @@ fn slip_walls_keep_a_plug_flow_and_inlet_fields_are_imposed() {
         s.step_adaptive().unwrap();
     }
     for k in 0..8 {
-        assert!((s.velocity[0].get(3, 0, k) - 0.01).abs() < 1e-12);
+        assert!((s.velocity()[0].get(3, 0, k) - 0.01).abs() < 1e-12);
     }
     // an inlet field (one velocity per boundary cell) is what the x_min face carries
     let field: Vec<[f64; 3]> = (0..8).map(|k| [0.001 * (k + 1) as f64, 0.0, 0.0]).collect();
@@ -238,7 +265,7 @@ fn slip_walls_keep_a_plug_flow_and_inlet_fields_are_imposed() {
     let mut s = FluidSolver::new(grid, b.clone(), RHO, 1e-3).unwrap();
     s.step(1e-4).unwrap();
     for k in 0..8 {
-        assert_eq!(s.velocity[0].get(0, 0, k), 0.001 * (k + 1) as f64);
+        assert_eq!(s.velocity()[0].get(0, 0, k), 0.001 * (k + 1) as f64);
     }
     b.faces[0] = FaceBc::Inlet(InletProfile::Field(vec![[0.0; 3]; 3]));
     assert!(FluidSolver::new(grid, b, RHO, 1e-3).is_err());

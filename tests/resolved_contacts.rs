@@ -3,7 +3,7 @@
 
 use proppant::coupling::resolved::{dem_steps_per_fluid_step, step_with_dem, IbCoupling};
 use proppant::dem::*;
-use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, ViscousScheme};
+use proppant::fluid::{Boundaries, FaceBc, FluidSolver, Grid, Numerics, ViscousScheme};
 
 const D: f64 = 5.0e-4;
 const R: f64 = 0.5 * D;
@@ -20,15 +20,19 @@ fn fluid(lateral: f64, height: f64) -> FluidSolver {
     faces[4] = FaceBc::NO_SLIP;
     faces[5] = FaceBc::NO_SLIP;
     let mut f = FluidSolver::new(grid, Boundaries { faces }, 1000.0, 0.003).unwrap();
-    f.numerics.viscous_scheme = ViscousScheme::Explicit;
-    f.numerics.check_direct_solve = false;
+    f.set_numerics(Numerics {
+        viscous_scheme: ViscousScheme::Explicit,
+        check_direct_solve: false,
+        ..*f.numerics()
+    })
+    .unwrap();
     f
 }
 
 /// Seed Table 4.5 particles (rho = 2600, E = 5e6, nu = 0.3, e = 0.95, friction 0.6) and
 /// the DEM box matching the fluid's (periodic x, y; plane walls at z = 0 and the top).
 fn dem(fluid: &FluidSolver) -> DemSystem {
-    let e = fluid.grid.extent();
+    let e = fluid.grid().extent();
     let table = MaterialTable::single(
         Material::new(2600.0, 5e6, 0.3).unwrap(),
         Interaction::new(0.95, 0.6, 0.0).unwrap(),

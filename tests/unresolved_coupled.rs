@@ -82,7 +82,7 @@ fn coupling_forces_balance_the_momentum_source_every_step() {
             let mut sim = periodic_box(model, scheme, sampling, [0.0, 0.0, -9.81]);
             for step in 0..30 {
                 sim.step().unwrap();
-                let grid = sim.fluid().grid;
+                let grid = *sim.fluid().grid();
                 let vc = grid.cell_volume();
                 let mut on_fluid = [0.0; 3];
                 let mut scale: f64 = 0.0;

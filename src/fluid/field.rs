@@ -12,17 +12,18 @@
 #[derive(Debug, Clone, PartialEq)]
 pub struct StaggeredField {
     /// The normal axis of the faces (0, 1, 2).
-    pub axis: usize,
+    pub(in crate::fluid) axis: usize,
     /// Logical (non-ghost) counts per direction: the cell counts with `+1` along `axis`.
-    pub n: [usize; 3],
+    pub(in crate::fluid) n: [usize; 3],
     /// Padded counts (`n + 2`).
-    pub padded: [usize; 3],
+    pub(in crate::fluid) padded: [usize; 3],
     /// Index strides of the padded array.
-    pub stride: [usize; 3],
-    pub data: Vec<f64>,
+    pub(in crate::fluid) stride: [usize; 3],
+    pub(in crate::fluid) data: Vec<f64>,
 }
 
 impl StaggeredField {
+    /// A zero field of component `axis` on a grid of `cells` cells per direction.
     pub fn zeros(cells: [usize; 3], axis: usize) -> Self {
         let mut n = cells;
         n[axis] += 1;
@@ -37,6 +38,36 @@ impl StaggeredField {
         }
     }
 
+    /// The normal axis of the faces (0 = u, 1 = v, 2 = w).
+    pub fn axis(&self) -> usize {
+        self.axis
+    }
+
+    /// Logical (non-ghost) face counts per direction (cell counts, +1 along `axis`).
+    pub fn n(&self) -> [usize; 3] {
+        self.n
+    }
+
+    /// Padded counts per direction (`n + 2`).
+    pub fn padded(&self) -> [usize; 3] {
+        self.padded
+    }
+
+    /// Index strides of the padded array.
+    pub fn stride(&self) -> [usize; 3] {
+        self.stride
+    }
+
+    /// The padded values [m/s], ghosts included, indexed by [`StaggeredField::at`].
+    pub fn data(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// The padded values to be written in place (the length stays fixed).
+    pub fn data_mut(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
     /// Index of logical face (i, j, k); each may be -1 ..= n (ghosts).
     #[inline]
     pub fn at(&self, i: isize, j: isize, k: isize) -> usize {
@@ -49,6 +80,7 @@ impl StaggeredField {
         self.data[self.at(i as isize, j as isize, k as isize)]
     }
 
+    /// Write logical face (i, j, k) (non-negative, non-ghost indices).
     #[inline]
     pub fn set(&mut self, i: usize, j: usize, k: usize, value: f64) {
         let idx = self.at(i as isize, j as isize, k as isize);

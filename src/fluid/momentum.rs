@@ -25,17 +25,18 @@ pub struct FreeFace {
 #[derive(Debug, Clone)]
 pub struct FaceMasks {
     /// The free faces of each component, in storage order.
-    pub free_faces: [Vec<FreeFace>; 3],
+    pub(in crate::fluid) free_faces: [Vec<FreeFace>; 3],
     /// Face value is an unknown of the momentum equation (interior, fluid on both sides,
     /// not a prescribed boundary value, not a periodic duplicate).
-    pub free: [Vec<bool>; 3],
+    pub(in crate::fluid) free: [Vec<bool>; 3],
     /// Face lies inside the solid (solid cells on both sides; or a boundary face of a solid cell).
-    pub inside_solid: [Vec<bool>; 3],
+    pub(in crate::fluid) inside_solid: [Vec<bool>; 3],
     /// Face touches a solid cell (its value is 0).
-    pub solid_face: [Vec<bool>; 3],
+    pub(in crate::fluid) solid_face: [Vec<bool>; 3],
 }
 
 impl FaceMasks {
+    /// Classify the faces of `fields` from the boundaries and the solid-cell mask.
     pub fn new(
         grid: &Grid,
         bcs: &Boundaries,
@@ -114,6 +115,26 @@ impl FaceMasks {
             inside_solid: [i0, i1, i2],
             solid_face: [t0, t1, t2],
         }
+    }
+
+    /// The free faces of each component, in storage order.
+    pub fn free_faces(&self) -> &[Vec<FreeFace>; 3] {
+        &self.free_faces
+    }
+
+    /// Per component and padded face index: the face value is an unknown.
+    pub fn free(&self) -> &[Vec<bool>; 3] {
+        &self.free
+    }
+
+    /// Per component and padded face index: the face lies inside the solid.
+    pub fn inside_solid(&self) -> &[Vec<bool>; 3] {
+        &self.inside_solid
+    }
+
+    /// Per component and padded face index: the face touches a solid cell (value 0).
+    pub fn solid_face(&self) -> &[Vec<bool>; 3] {
+        &self.solid_face
     }
 }
 

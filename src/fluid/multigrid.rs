@@ -474,7 +474,7 @@ pub struct MultigridSolver {
     /// No face fixes phi: A is singular (constants), b is made zero-mean.
     singular: bool,
     /// Pre- and post-smoothing sweeps (each a red and a black pass).
-    pub smoothing: usize,
+    smoothing: usize,
     r: Vec<f64>,
     r_old: Vec<f64>,
     z: Vec<f64>,

@@ -3,7 +3,7 @@
 //! ([`Numerics`], every field with its documented default) and the mean-velocity
 //! forcing ([`MeanVelocityForcing`]).
 //!
-//! Use: `fluid.numerics = Numerics { cfl: 0.3, ..Numerics::default() }` before stepping;
+//! Use: `fluid.set_numerics(Numerics { cfl: 0.3, ..Numerics::default() })?` before stepping;
 //! `fluid.set_mean_velocity_forcing(Some(MeanVelocityForcing { axis: 0, target: 0.1 }))`.
 
 use super::pressure::PressureSolverKind;

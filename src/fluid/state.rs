@@ -7,6 +7,10 @@
 //!
 //! Use: `FluidSolver::new(grid, boundaries, density, viscosity)?`, then set the
 //! velocity, solid mask, forcing and numerics, then `step(dt)` or `step_adaptive()`.
+//! The fields are private to `fluid`: the rest of the code reads them through
+//! accessors (`grid()`, `velocity()`, `pressure()`, `numerics()`, `time()`, ...) and
+//! changes them through validated setters (`set_gravity`, `set_numerics`, ...) or the
+//! few in-place views a coupling needs (`velocity_data_mut`, `pressure_mut`, ...).
 
 #![allow(clippy::needless_range_loop)] // stencil loops index several arrays by cell
 
@@ -22,17 +26,17 @@ use crate::{Error, Result};
 /// Incompressible Navier-Stokes on a uniform MAC grid (see the module docs of `fluid`).
 #[derive(Debug)]
 pub struct FluidSolver {
-    pub grid: Grid,
+    pub(super) grid: Grid,
     /// Fluid density rho_f [kg/m^3].
     pub(super) density: f64,
     /// Dynamic viscosity mu [Pa s].
     pub(super) viscosity: f64,
     /// Gravity [m/s^2]; enters as rho_f alpha_f g (seed eqs 3.18-3.19).
-    pub gravity: [f64; 3],
+    pub(super) gravity: [f64; 3],
     /// Face velocities [m/s]: `velocity[0]` = u on x faces, `[1]` = v, `[2]` = w.
-    pub velocity: [StaggeredField; 3],
+    pub(super) velocity: [StaggeredField; 3],
     /// Cell-centred pressure [Pa] (kinematic p times rho: true pressure), index `grid.idx`.
-    pub p: Vec<f64>,
+    pub(super) p: Vec<f64>,
     /// Cell-centred fluid volume fraction alpha_f (default 1).
     pub(super) void_fraction: Vec<f64>,
     /// alpha_f of the previous step, for d(alpha_f)/dt in eq 3.17 (updated by `step`).
@@ -40,11 +44,13 @@ pub struct FluidSolver {
     /// Cell-centred force density [N/m^3] added to the momentum right-hand side
     /// (the coupling writes -F_p here).
     pub(super) momentum_source: [Vec<f64>; 3],
-    pub volume_averaging: VolumeAveraging,
-    pub numerics: Numerics,
+    /// Which equations are solved (seed section 3.1.3).
+    pub(super) volume_averaging: VolumeAveraging,
+    pub(super) numerics: Numerics,
     /// Simulated time [s].
-    pub time: f64,
-    pub steps: u64,
+    pub(super) time: f64,
+    /// Steps taken.
+    pub(super) steps: u64,
     pub(super) boundaries: Boundaries,
     pub(super) solid: Vec<bool>,
     pub(super) masks: FaceMasks,
@@ -141,15 +147,124 @@ impl FluidSolver {
         Ok(s)
     }
 
-    /// x-face velocity u [m/s] (`velocity[0]`).
+    /// The grid the fluid lives on.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// Gravity [m/s^2]; enters as rho_f alpha_f g (seed eqs 3.18-3.19).
+    pub fn gravity(&self) -> [f64; 3] {
+        self.gravity
+    }
+
+    /// Set gravity [m/s^2] (refused unless every component is finite).
+    pub fn set_gravity(&mut self, gravity: [f64; 3]) -> Result<()> {
+        if gravity.iter().any(|g| !g.is_finite()) {
+            return Err(Error::invalid(
+                "fluid.gravity",
+                format!("{gravity:?}"),
+                "finite components [m/s^2]",
+            ));
+        }
+        self.gravity = gravity;
+        Ok(())
+    }
+
+    /// Face velocities [m/s]: `velocity()[0]` = u on x faces, `[1]` = v, `[2]` = w
+    /// (set them with [`FluidSolver::set_velocity`]).
+    pub fn velocity(&self) -> &[StaggeredField; 3] {
+        &self.velocity
+    }
+
+    /// The padded face values of u, v, w (laid out as `velocity()[d]`, ghosts included)
+    /// for a coupling that writes them in place, e.g. the immersed-boundary forcing;
+    /// boundary values are not re-imposed (the caller projects afterwards).
+    pub fn velocity_data_mut(&mut self) -> [&mut [f64]; 3] {
+        let [u, v, w] = &mut self.velocity;
+        [&mut u.data[..], &mut v.data[..], &mut w.data[..]]
+    }
+
+    /// Cell-centred pressure [Pa] (kinematic p times rho: true pressure), index `grid.idx`.
+    pub fn pressure(&self) -> &[f64] {
+        &self.p
+    }
+
+    /// The pressure to be written in place, e.g. an initial field (one value per cell).
+    pub fn pressure_mut(&mut self) -> &mut [f64] {
+        &mut self.p
+    }
+
+    /// Which equations are solved (seed section 3.1.3).
+    pub fn volume_averaging(&self) -> VolumeAveraging {
+        self.volume_averaging
+    }
+
+    /// Choose the equations: plain Navier-Stokes or volume-averaged Model A / B.
+    pub fn set_volume_averaging(&mut self, volume_averaging: VolumeAveraging) {
+        self.volume_averaging = volume_averaging;
+    }
+
+    /// The numerical settings (replace them with [`FluidSolver::set_numerics`]).
+    pub fn numerics(&self) -> &Numerics {
+        &self.numerics
+    }
+
+    /// Replace the numerical settings (`Numerics { cfl: 0.3, ..*fluid.numerics() }`);
+    /// refused unless cfl is in (0, 1] (eq 3.9), the tolerances finite and >= 0 and
+    /// the pressure iteration cap >= 1.
+    pub fn set_numerics(&mut self, numerics: Numerics) -> Result<()> {
+        if !(numerics.cfl > 0.0 && numerics.cfl <= 1.0) {
+            return Err(Error::invalid(
+                "numerics.cfl",
+                numerics.cfl,
+                "(0, 1] (eq 3.9)",
+            ));
+        }
+        for (name, value) in [
+            (
+                "numerics.divergence_tolerance",
+                numerics.divergence_tolerance,
+            ),
+            (
+                "numerics.pressure_relative_tolerance",
+                numerics.pressure_relative_tolerance,
+            ),
+            ("numerics.viscous_tolerance", numerics.viscous_tolerance),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(Error::invalid(name, value, "a finite value >= 0"));
+            }
+        }
+        if numerics.max_pressure_iterations == 0 {
+            return Err(Error::invalid(
+                "numerics.max_pressure_iterations",
+                0,
+                "an integer >= 1",
+            ));
+        }
+        self.numerics = numerics;
+        Ok(())
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// x-face velocity u [m/s] (`velocity()[0]`).
     pub fn u(&self) -> &StaggeredField {
         &self.velocity[0]
     }
-    /// y-face velocity v [m/s] (`velocity[1]`).
+    /// y-face velocity v [m/s] (`velocity()[1]`).
     pub fn v(&self) -> &StaggeredField {
         &self.velocity[1]
     }
-    /// z-face velocity w [m/s] (`velocity[2]`).
+    /// z-face velocity w [m/s] (`velocity()[2]`).
     pub fn w(&self) -> &StaggeredField {
         &self.velocity[2]
     }

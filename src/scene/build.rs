@@ -13,7 +13,7 @@ use crate::dem::{
     self, Boundary, DemParameters, DemSystem, Interaction, MaterialTable, ParticleInit, PlaneWall,
     RollingResistance, WallMesh, WallShape,
 };
-use crate::fluid::{self, FaceBc, FluidSolver, Grid, MeanVelocityForcing};
+use crate::fluid::{self, FaceBc, FluidSolver, Grid, MeanVelocityForcing, Numerics};
 use crate::simulation::{BuildReport, Simulation};
 use crate::surface;
 use crate::{Error, Result};
@@ -500,7 +500,12 @@ pub fn build_fluid(scene: &Scene, file: &str) -> Result<Option<FluidSolver>> {
     };
     let mut solver = FluidSolver::new(grid, boundaries, fl.density, fl.viscosity)
         .map_err(|e| in_field(file, "fluid", e))?;
-    solver.numerics.cfl = scene.time.cfl;
+    solver
+        .set_numerics(Numerics {
+            cfl: scene.time.cfl,
+            ..*solver.numerics()
+        })
+        .map_err(|e| in_field(file, "time.cfl", e))?;
     if let Some(u) = fl.mean_velocity {
         let axes: Vec<usize> = (0..3).filter(|&a| u[a] != 0.0).collect();
         match axes.as_slice() {
@@ -524,7 +529,12 @@ pub fn build_fluid(scene: &Scene, file: &str) -> Result<Option<FluidSolver>> {
         solver.set_velocity(|d, _| u[d]);
     }
     if fl.pressure_solver == PressureSolverName::Multigrid {
-        solver.numerics.pressure_solver = fluid::PressureSolverKind::Multigrid;
+        solver
+            .set_numerics(Numerics {
+                pressure_solver: fluid::PressureSolverKind::Multigrid,
+                ..*solver.numerics()
+            })
+            .map_err(|e| in_field(file, "fluid.pressure_solver", e))?;
     }
     if let Some(InitialFlow::TaylorGreen { speed }) = fl.initial {
         taylor_green(&mut solver, speed, d.origin, d.size[0]);
@@ -560,7 +570,7 @@ pub fn build_fluid(scene: &Scene, file: &str) -> Result<Option<FluidSolver>> {
 /// v = -U cos kx sin ky, p = rho U^2 / 4 (cos 2kx + cos 2ky) (Taylor & Green 1937; the
 /// exact pressure, so an incremental projection starts right).
 fn taylor_green(solver: &mut FluidSolver, u0: f64, origin: [f64; 3], length: f64) {
-    let g = solver.grid;
+    let g = *solver.grid();
     let k = 2.0 * std::f64::consts::PI / length;
     solver.set_velocity(|c, x| {
         let (kx, ky) = (k * (x[0] - origin[0]), k * (x[1] - origin[1]));
@@ -576,7 +586,7 @@ fn taylor_green(solver: &mut FluidSolver, u0: f64, origin: [f64; 3], length: f64
             for i in 0..g.nx {
                 let c = g.cell_centre(i, j, kk);
                 let (kx, ky) = (k * (c[0] - origin[0]), k * (c[1] - origin[1]));
-                solver.p[g.idx(i, j, kk)] = p0 * ((2.0 * kx).cos() + (2.0 * ky).cos());
+                solver.pressure_mut()[g.idx(i, j, kk)] = p0 * ((2.0 * kx).cos() + (2.0 * ky).cos());
             }
         }
     }
@@ -615,7 +625,7 @@ pub(crate) fn report_dem(report: &mut BuildReport, sys: &DemSystem) {
 
 /// Record a fluid's cells and memory in `report`.
 pub(crate) fn report_fluid(report: &mut BuildReport, f: &FluidSolver) {
-    report.fluid_cells = f.grid.cells();
+    report.fluid_cells = f.grid().cells();
     report.fluid_bytes = fluid_bytes(f);
 }
 
@@ -740,14 +750,14 @@ end = 0.01
             }
         );
         assert_eq!(f.boundaries().faces[3], FaceBc::NO_SLIP);
-        let w = &f.velocity[2];
-        assert!(w.interior_indices().all(|c| w.data[c] == 0.01));
-        let u = &f.velocity[0];
-        assert!(u.interior_indices().all(|c| u.data[c] == 0.0));
+        let w = &f.velocity()[2];
+        assert!(w.interior_indices().all(|c| w.data()[c] == 0.01));
+        let u = &f.velocity()[0];
+        assert!(u.interior_indices().all(|c| u.data()[c] == 0.0));
         // At rest without the key; a wall velocity normal to its face is refused.
         let rest = build_text(&text.replace("initial_velocity = [0.0, 0.0, 0.01]\n", "")).unwrap();
-        let w = &rest.fluid().unwrap().velocity[2];
-        assert!(w.interior_indices().all(|c| w.data[c] == 0.0));
+        let w = &rest.fluid().unwrap().velocity()[2];
+        assert!(w.interior_indices().all(|c| w.data()[c] == 0.0));
         let e = Scene::from_toml_str(
             &text.replace(
                 "velocity = [0.0, 0.0, 0.01] }",
@@ -794,13 +804,13 @@ end = 0.01
         );
         assert_eq!(f.boundaries().faces[2], FaceBc::NO_SLIP);
         assert_eq!(
-            f.numerics.pressure_solver,
+            f.numerics().pressure_solver,
             fluid::PressureSolverKind::Multigrid
         );
         let auto = CAVITY.replace("pressure_solver = \"multigrid\"", "");
         let sim = build_text(&auto).unwrap();
         assert_eq!(
-            sim.fluid().unwrap().numerics.pressure_solver,
+            sim.fluid().unwrap().numerics().pressure_solver,
             fluid::PressureSolverKind::Auto
         );
         let bad = CAVITY.replace("\"multigrid\"", "\"fft\"");
@@ -819,15 +829,15 @@ end = 0.01
         );
         let sim = build_text(TAYLOR_GREEN).unwrap();
         let f = sim.fluid().unwrap();
-        let g = f.grid;
+        let g = *f.grid();
         // the x face of cell (i, j): u = sin x cos y at x = i h, y = (j + 1/2) h
         let (i, j) = (3, 5);
-        let u = f.velocity[0].get(i, j, 0);
+        let u = f.velocity()[0].get(i, j, 0);
         let (x, y) = (i as f64 * g.h, (j as f64 + 0.5) * g.h);
         assert!((u - x.sin() * y.cos()).abs() < 1e-15, "{u}");
         // p = rho / 4 (cos 2x + cos 2y) at the cell centre
         let c = g.cell_centre(i, j, 0);
-        let p = f.p[g.idx(i, j, 0)];
+        let p = f.pressure()[g.idx(i, j, 0)];
         assert!(
             (p - 0.25 * ((2.0 * c[0]).cos() + (2.0 * c[1]).cos())).abs() < 1e-15,
             "{p}"
@@ -855,7 +865,7 @@ end = 0.01
     fn solid_boxes_mask_the_cells_whose_centres_they_hold() {
         let sim = build_text(MASKED).unwrap();
         let f = sim.fluid().unwrap();
-        let g = f.grid;
+        let g = *f.grid();
         // 4 x 1 x 26 cells: layers k < 3 and k >= 23 solid
         assert_eq!((g.nx, g.ny, g.nz), (4, 1, 26));
         for k in 0..g.nz {

@@ -195,7 +195,7 @@ impl Outputs {
             self.written.push(path);
         }
         if let Some(f) = sim.fluid() {
-            let g = f.grid;
+            let g = *f.grid();
             let cells = g.cells();
             let velocity: Vec<[f64; 3]> = (0..cells).map(|c| f.cell_velocity(c)).collect();
             let solid: Vec<f64> = f.solid().iter().map(|&s| s as u8 as f64).collect();
@@ -208,7 +208,7 @@ impl Outputs {
                 g.origin,
                 &[
                     DataArray::Vector("velocity", &velocity),
-                    DataArray::Scalar("pressure", &f.p),
+                    DataArray::Scalar("pressure", f.pressure()),
                     DataArray::Scalar("void_fraction", f.void_fraction()),
                     DataArray::Scalar("solid", &solid),
                 ],

@@ -56,7 +56,7 @@ pub(super) fn physics(
     match (dem, fluid, &scene.coupling) {
         (Some(dem), None, _) => Ok(Physics::Particles(dem)),
         (None, Some(mut fluid), _) => {
-            fluid.gravity = gravity;
+            fluid.set_gravity(gravity)?;
             Ok(Physics::Fluid(fluid))
         }
         (Some(dem), Some(fluid), Coupling::Unresolved { .. }) => {
@@ -76,7 +76,7 @@ pub(super) fn physics(
                 forcing, interval, ..
             },
         ) => {
-            fluid.gravity = [0.0; 3];
+            fluid.set_gravity([0.0; 3])?;
             let mut ib = IbCoupling::new(&fluid);
             ib.gravity = gravity;
             ib.forcing = forcing;
@@ -112,11 +112,11 @@ fn unresolved(
     auto_dem_dt: bool,
 ) -> Result<CoupledSimulation> {
     if restored {
-        fluid.volume_averaging = match settings.model {
+        fluid.set_volume_averaging(match settings.model {
             CouplingModel::ModelA => VolumeAveraging::ModelA,
             CouplingModel::ModelB => VolumeAveraging::ModelB,
-        };
-        fluid.gravity = dem.params().gravity();
+        });
+        fluid.set_gravity(dem.params().gravity())?;
         dem.fix_time_step();
         return Ok(CoupledSimulation::from_restored_parts(
             fluid,

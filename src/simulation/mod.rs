@@ -219,7 +219,7 @@ impl Simulation {
     pub fn time(&self) -> f64 {
         match (self.dem(), self.fluid()) {
             (Some(d), _) => d.time(),
-            (None, Some(f)) => f.time,
+            (None, Some(f)) => f.time(),
             (None, None) => 0.0,
         }
     }
@@ -228,7 +228,7 @@ impl Simulation {
     pub fn steps(&self) -> u64 {
         match (self.dem(), self.fluid()) {
             (Some(d), _) => d.step_count(),
-            (None, Some(f)) => f.steps,
+            (None, Some(f)) => f.steps(),
             (None, None) => 0,
         }
     }
@@ -256,7 +256,7 @@ impl Simulation {
             TimeStep::Auto(_) => f.adaptive_dt(),
         };
         // (a remaining time within a millionth of a step of dt is round-off of the sum)
-        let remaining = self.scene.time.end - f.time;
+        let remaining = self.scene.time.end - f.time();
         if remaining > 0.0 && remaining < (1.0 - 1e-6) * dt {
             remaining
         } else {

@@ -37,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut worst_residual: f64 = 0.0;
     let mut worst_div: f64 = 0.0;
     let mut solver = "";
-    while s.time < t_end - 1e-15 {
+    while s.time() < t_end - 1e-15 {
         let rep = s.step_adaptive()?;
         worst_residual = worst_residual.max(rep.projection.residual);
         worst_div = worst_div.max(rep.projection.max_divergence_normalised);
@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let wall = start.elapsed().as_secs_f64();
     // x-y averaged profile at cell centres, centre line by the quadratic through the 3 nearest
-    let u = &s.velocity[0];
+    let u = &s.velocity()[0];
     let profile: Vec<f64> = (0..nz)
         .map(|k| {
             let mut sum = 0.0;
@@ -59,12 +59,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let centre = centre_quadratic(&profile, h, 0.5 * gap);
     let cells = grid.cells();
-    let ns = wall * 1e9 / (cells as f64 * s.steps as f64);
+    let ns = wall * 1e9 / (cells as f64 * s.steps() as f64);
     println!(
         "proppant cells={cells} steps={} wall_s={wall:.3} ns_per_cell_step={ns:.1} centreline_over_ubulk={:.6} \
          centreline_err_pct={:.4} dpdx_over_analytic={:.6} pressure_solver={solver} max_pressure_residual={worst_residual:.3e} \
          max_div_h_over_U={worst_div:.3e}",
-        s.steps,
+        s.steps(),
         centre / u_bulk,
         100.0 * (centre / (1.5 * u_bulk) - 1.0).abs(),
         s.forcing_acceleration() / (12.0 * nu * u_bulk / (gap * gap)),

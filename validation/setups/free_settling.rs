@@ -15,7 +15,9 @@
 
 use proppant::correlations::{terminal_velocity, SettlingSphere, SingleSphereDrag};
 use proppant::coupling::resolved::{step_free_spheres, FreeSphere, FreeSphereBuffers, IbCoupling};
-use proppant::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
+use proppant::fluid::{
+    Boundaries, FluidSolver, Grid, MeanVelocityForcing, Numerics, ViscousScheme,
+};
 use proppant::Result;
 
 /// Sphere diameter [m].
@@ -87,7 +89,7 @@ pub fn run_free_settling(
     let grid = Grid::new(n, n, nz, h, [0.0; 3])?;
     let mut fluid = zero_flux_periodic_fluid(grid, FLUID_DENSITY, VISCOSITY)?;
     let reference = reference_velocity()?;
-    let e = fluid.grid.extent();
+    let e = fluid.grid().extent();
     let mut ib = IbCoupling::new(&fluid);
     ib.gravity = [0.0, 0.0, -9.81];
     // Start near the top, off the grid's symmetry points by a fraction of a cell.
@@ -212,8 +214,11 @@ pub fn run_free_array(
 /// and the explicit viscous term (the IB forcing study is in validation/benchmarks/ib_drag_verification/README.md).
 fn zero_flux_periodic_fluid(grid: Grid, density: f64, viscosity: f64) -> Result<FluidSolver> {
     let mut fluid = FluidSolver::new(grid, Boundaries::triply_periodic(), density, viscosity)?;
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
-    fluid.numerics.check_direct_solve = false;
+    fluid.set_numerics(Numerics {
+        viscous_scheme: ViscousScheme::Explicit,
+        check_direct_solve: false,
+        ..*fluid.numerics()
+    })?;
     fluid.set_mean_velocity_forcing(Some(MeanVelocityForcing {
         axis: 2,
         target: 0.0,

@@ -1,13 +1,20 @@
 //! The IB coupling on the fluid solver: refusals, momentum conservation, symmetry.
 
 use proppant::coupling::resolved::{IbCoupling, ParticleView};
-use proppant::fluid::{Boundaries, FluidSolver, Grid, MeanVelocityForcing, ViscousScheme};
+use proppant::fluid::{
+    Boundaries, FluidSolver, Grid, MeanVelocityForcing, Numerics, ViscousScheme,
+};
 use proppant_validation::benchmarks::ib_drag_verification::run_array;
 
 fn periodic_fluid(n: usize, h: f64) -> FluidSolver {
     let grid = Grid::new(n, n, n, h, [0.0; 3]).unwrap();
     let mut fluid = FluidSolver::new(grid, Boundaries::triply_periodic(), 1000.0, 1.0).unwrap();
-    fluid.numerics.viscous_scheme = ViscousScheme::Explicit;
+    fluid
+        .set_numerics(Numerics {
+            viscous_scheme: ViscousScheme::Explicit,
+            ..*fluid.numerics()
+        })
+        .unwrap();
     fluid
 }
 
@@ -36,7 +43,7 @@ fn refuses_gravity_in_the_fluid_and_coarse_particles() {
         err.contains("cells per particle diameter") && err.contains("7.000"),
         "{err}"
     );
-    fluid.gravity = [0.0, 0.0, -9.81];
+    fluid.set_gravity([0.0, 0.0, -9.81]).unwrap();
     let err = ib
         .step(
             &mut fluid,
@@ -52,7 +59,7 @@ fn refuses_gravity_in_the_fluid_and_coarse_particles() {
         .to_string();
     assert!(err.contains("fluid.gravity"), "{err}");
     // Mismatched slices are refused too.
-    fluid.gravity = [0.0; 3];
+    fluid.set_gravity([0.0; 3]).unwrap();
     let err = ib
         .step(
             &mut fluid,

@@ -31,13 +31,13 @@ use std::time::Instant;
 /// The point layouts of a [`FluidSolver`]: compact cell-centred pressure, ghost-padded faces.
 pub fn fluid_layouts(fluid: &FluidSolver) -> MacLayouts {
     let periodic: [bool; 3] = std::array::from_fn(|a| fluid.boundaries().periodic(a));
-    let grid = &fluid.grid;
+    let grid = fluid.grid();
     let ghosts = 1;
     let faces: [PointLayout; 3] =
         std::array::from_fn(|a| PointLayout::padded_faces(grid, a, periodic, ghosts));
     for (a, layout) in faces.iter().enumerate() {
-        debug_assert_eq!(layout.array_len, fluid.velocity[a].data.len());
-        debug_assert_eq!(layout.idx(0, 0, 0), fluid.velocity[a].at(0, 0, 0));
+        debug_assert_eq!(layout.array_len, fluid.velocity()[a].data().len());
+        debug_assert_eq!(layout.idx(0, 0, 0), fluid.velocity()[a].at(0, 0, 0));
     }
     MacLayouts {
         cells: PointLayout::cell_centres(grid, periodic),
@@ -154,14 +154,14 @@ impl IbCoupling {
         dt: f64,
         particles: ParticleView<'_>,
     ) -> Result<StepReport> {
-        if fluid.gravity.iter().any(|&g| g != 0.0) {
+        if fluid.gravity().iter().any(|&g| g != 0.0) {
             return Err(Error::invalid(
                 "fluid.gravity with the resolved coupling",
-                format!("{:?}", fluid.gravity),
+                format!("{:?}", fluid.gravity()),
                 "[0, 0, 0]: the particles get gravity and buoyancy (eq 3.34) from IbCoupling::gravity",
             ));
         }
-        particles.validate(fluid.grid.h)?;
+        particles.validate(fluid.grid().h)?;
         let n = particles.len();
         self.coverage.resize_with(n, ParticleCoverage::default);
         self.covered_at.resize(n, None);
@@ -183,7 +183,7 @@ impl IbCoupling {
             self.covered_at.iter_mut().for_each(|at| *at = None);
             self.covered_shell = shell;
         }
-        let free = &fluid.face_masks().free;
+        let free = fluid.face_masks().free();
         self.coverage
             .par_iter_mut()
             .zip(self.covered_at.par_iter_mut())
@@ -208,7 +208,7 @@ impl IbCoupling {
         let t2 = Instant::now();
         self.times.coverage += (t2 - t1).as_secs_f64();
         let density = fluid.density();
-        let h = fluid.grid.h;
+        let h = fluid.grid().h;
         self.exchange
             .iter_mut()
             .for_each(|e| *e = MomentumExchange::default());
@@ -219,13 +219,13 @@ impl IbCoupling {
         for _pass in 0..self.forcing_passes.max(1) {
             let pass_start = Instant::now();
             {
-                let [u, v, w] = &mut fluid.velocity;
+                let [u, v, w] = fluid.velocity_data_mut();
                 for i in 0..n {
                     let motion = RigidMotion {
                         velocity: particles.velocity[i],
                         angular_velocity: particles.angular_velocity[i],
                     };
-                    let fields = [&mut u.data[..], &mut v.data[..], &mut w.data[..]];
+                    let fields = [&mut u[..], &mut v[..], &mut w[..]];
                     let pass = self.forcing.impose(
                         &self.coverage[i],
                         &self.layouts,
@@ -266,7 +266,7 @@ impl IbCoupling {
                 std::array::from_fn(|d| motion.angular_velocity[d] - previous.angular_velocity[d]);
             let r = particles.radius[i];
             let (force, torque) = hydrodynamic_force(&self.exchange[i], dt, density, r, dv, dw);
-            let pressure = pressure_force(&self.coverage[i], &self.layouts, &fluid.p);
+            let pressure = pressure_force(&self.coverage[i], &self.layouts, fluid.pressure());
             let slip: [f64; 3] =
                 std::array::from_fn(|d| self.far_field_velocity[d] - motion.velocity[d]);
             let slip_speed = (slip[0].powi(2) + slip[1].powi(2) + slip[2].powi(2)).sqrt();

@@ -27,7 +27,7 @@ pub fn dem_steps_per_fluid_step(
     crate::error::require_positive("dem.dt()", dem.dt())?;
     let limit = fraction * fluid.stable_dt(cfl);
     let nu = fluid.viscosity() / fluid.density();
-    let h = fluid.grid.h;
+    let h = fluid.grid().h;
     // Explicit viscous bound h^2 / (16 nu) (fluid::EXPLICIT_VISCOUS_LIMIT).
     let viscous =
         fraction * crate::fluid::EXPLICIT_VISCOUS_LIMIT * h * h / nu.max(f64::MIN_POSITIVE);

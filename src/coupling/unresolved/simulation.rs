@@ -11,13 +11,13 @@ use crate::{Error, Result};
 impl FluidPhase for FluidSolver {
     fn domain(&self) -> CouplingDomain {
         let b = self.boundaries();
-        CouplingDomain::new(self.grid, [b.periodic(0), b.periodic(1), b.periodic(2)])
+        CouplingDomain::new(*self.grid(), [b.periodic(0), b.periodic(1), b.periodic(2)])
     }
     fn properties(&self) -> FluidProperties {
         FluidProperties {
             density: self.density(),
             viscosity: self.viscosity(),
-            gravity: self.gravity,
+            gravity: self.gravity(),
         }
     }
     fn advance(&mut self, dt: f64) -> Result<()> {
@@ -75,12 +75,12 @@ impl ParticlePhase for DemSystem {
 /// buoyancy -V_p grad p; skipped when gravity has a component along a periodic axis
 /// (no periodic hydrostatic field exists). The fluid's first projection fixes the constant.
 fn initialise_hydrostatic_pressure(fluid: &mut FluidSolver) {
-    let g = fluid.gravity;
+    let g = fluid.gravity();
     let b = fluid.boundaries();
-    if fluid.p.iter().any(|&p| p != 0.0) || (0..3).any(|d| g[d] != 0.0 && b.periodic(d)) {
+    if fluid.pressure().iter().any(|&p| p != 0.0) || (0..3).any(|d| g[d] != 0.0 && b.periodic(d)) {
         return;
     }
-    let grid = fluid.grid;
+    let grid = *fluid.grid();
     let top = grid.extent();
     for k in 0..grid.nz {
         for j in 0..grid.ny {
@@ -91,7 +91,7 @@ fn initialise_hydrostatic_pressure(fluid: &mut FluidSolver) {
                     // measured from the far corner, so p >= 0 for gravity along -axis
                     p += fluid.density() * g[d] * (x[d] - grid.origin[d] - top[d]);
                 }
-                fluid.p[grid.idx(i, j, k)] = p;
+                fluid.pressure_mut()[grid.idx(i, j, k)] = p;
             }
         }
     }
@@ -161,11 +161,11 @@ impl CoupledSimulation {
                 "a fixed DEM time step > 0 s (TimeStep::Fixed)",
             ));
         }
-        fluid.volume_averaging = match settings.model {
+        fluid.set_volume_averaging(match settings.model {
             CouplingModel::ModelA => VolumeAveraging::ModelA,
             CouplingModel::ModelB => VolumeAveraging::ModelB,
-        };
-        fluid.gravity = dem.params().gravity();
+        });
+        fluid.set_gravity(dem.params().gravity())?;
         initialise_hydrostatic_pressure(&mut fluid);
         let mut coupling = UnresolvedCoupling::new(settings)?;
         coupling.evaluate(&mut fluid, &mut dem)?;
@@ -211,8 +211,8 @@ impl CoupledSimulation {
         if self.coupling.settings.model == CouplingModel::ModelA {
             // Model A's implicit reaction, (1 - alpha_f)(grad p - div tau) per volume
             // (eq 3.18 through alpha_f), which the next CFD step applies
-            let vc = self.fluid.grid.cell_volume();
-            for c in 0..self.fluid.grid.cells() {
+            let vc = self.fluid.grid().cell_volume();
+            for c in 0..self.fluid.grid().cells() {
                 let r = super::forces::model_a_implicit_reaction(
                     self.fluid.void_fraction()[c],
                     self.fluid.pressure_gradient(c),
@@ -250,11 +250,11 @@ impl CoupledSimulation {
     /// Fluid momentum sum over faces of rho_f alpha_face u h^3 [kg m/s] (interior and
     /// periodic faces counted once).
     pub fn fluid_momentum(&self) -> [f64; 3] {
-        let g = self.fluid.grid;
+        let g = *self.fluid.grid();
         let vol = g.cell_volume() * self.fluid.density();
         let n = [g.nx, g.ny, g.nz];
         std::array::from_fn(|d| {
-            let f = &self.fluid.velocity[d];
+            let f = &self.fluid.velocity()[d];
             let alpha = self.fluid.alpha_face(d);
             let periodic = self.fluid.boundaries().periodic(d);
             let mut sum = 0.0;
@@ -268,7 +268,7 @@ impl CoupledSimulation {
                             continue; // the periodic image of face 0
                         }
                         let c = f.at(i as isize, j as isize, k as isize);
-                        sum += alpha[c] * f.data[c];
+                        sum += alpha[c] * f.data()[c];
                     }
                 }
             }

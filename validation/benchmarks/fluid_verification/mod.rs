@@ -117,8 +117,8 @@ pub fn centre_quadratic(profile: &[f64], h: f64, centre: f64) -> f64 {
 
 /// u_x(z) averaged over x and y at each cell-centre height of a solver.
 fn profile_z(s: &FluidSolver, i_plane: Option<usize>) -> Vec<f64> {
-    let g = s.grid;
-    let u = &s.velocity[0];
+    let g = *s.grid();
+    let u = &s.velocity()[0];
     (0..g.nz)
         .map(|k| {
             let (mut sum, mut m) = (0.0, 0);
@@ -213,7 +213,7 @@ pub fn poiseuille_periodic(cells_across: usize, progress: &dyn Progress) -> Resu
         figures: vec![],
         wall_s: wall,
         max_divergence_normalised: worst,
-        steps: s.steps,
+        steps: s.steps(),
     })
 }
 
@@ -287,7 +287,7 @@ pub fn poiseuille_inlet_outlet(cells_across: usize, progress: &dyn Progress) -> 
         figures: vec![],
         wall_s: wall,
         max_divergence_normalised: worst,
-        steps: s.steps,
+        steps: s.steps(),
     })
 }
 
@@ -332,8 +332,8 @@ pub fn body_force_channel(cells_across: usize, masked: bool) -> Result<(f64, f64
         step_tracked(&mut sim, &mut worst)?;
     }
     let s = fluid(&sim)?;
-    let q = s.flow_rate(0, 0) / (s.grid.ny as f64 * h);
-    Ok((q, worst, s.time))
+    let q = s.flow_rate(0, 0) / (s.grid().ny as f64 * h);
+    Ok((q, worst, s.time()))
 }
 
 /// Masked-wall channel vs boundary-wall channel at the same body force.
@@ -409,7 +409,7 @@ pub fn staircase_mass(cells_across: usize, progress: &dyn Progress) -> Result<Ca
         figures: vec![],
         wall_s: wall,
         max_divergence_normalised: worst,
-        steps: s.steps,
+        steps: s.steps(),
     })
 }
 
@@ -455,7 +455,7 @@ pub fn taylor_green(
     let s = fluid(&sim)?;
     let (mut num, mut den) = (0.0, 0.0);
     for d in 0..2 {
-        let f = &s.velocity[d];
+        let f = &s.velocity()[d];
         for c in f.interior_indices() {
             let l = f.logical(c);
             if l[d] == n as isize {
@@ -465,15 +465,15 @@ pub fn taylor_green(
             for a in 0..3 {
                 x[a] = (l[a] as f64 + if a == d { 0.0 } else { 0.5 }) * h;
             }
-            let e = exact(d, x, s.time);
-            num += (f.data[c] - e).powi(2);
+            let e = exact(d, x, s.time());
+            num += (f.data()[c] - e).powi(2);
             den += e * e;
         }
     }
     let l2 = (num / den).sqrt();
     let ke_ratio = s.kinetic_energy() / ke0;
     // KE of Taylor-Green decays as exp(-4 nu t)
-    let ke_exact = (-4.0 * nu * s.time).exp();
+    let ke_exact = (-4.0 * nu * s.time()).exp();
     let wall = t0.elapsed().as_secs_f64();
     let mut fig = Figure::new(
         "taylor-green-ke",
@@ -502,7 +502,7 @@ pub fn taylor_green(
             figures: vec![fig],
             wall_s: wall,
             max_divergence_normalised: worst,
-            steps: s.steps,
+            steps: s.steps(),
         },
     ))
 }
@@ -571,25 +571,25 @@ pub fn cavity(
     // the scene's end time
     let t_max = sim.scene().time.end;
     let mut worst: f64 = 0.0;
-    let mut snapshot = fluid(&sim)?.velocity.clone();
+    let mut snapshot = fluid(&sim)?.velocity().clone();
     let mut next_check = 1.0;
     loop {
         step_tracked(&mut sim, &mut worst)?;
         let s = fluid(&sim)?;
-        if s.time >= next_check {
+        if s.time() >= next_check {
             let mut change: f64 = 0.0;
-            for (now, before) in s.velocity.iter().zip(&snapshot).take(2) {
-                for (a, b) in now.data.iter().zip(&before.data) {
+            for (now, before) in s.velocity().iter().zip(&snapshot).take(2) {
+                for (a, b) in now.data().iter().zip(before.data()) {
                     change = change.max((a - b).abs());
                 }
             }
-            snapshot = s.velocity.clone();
+            snapshot = s.velocity().clone();
             next_check += 1.0;
-            if change < 1e-6 || s.time >= t_max {
+            if change < 1e-6 || s.time() >= t_max {
                 break;
             }
         }
-        progress.update(&format!("cavity-re{reynolds}"), s.time / t_max);
+        progress.update(&format!("cavity-re{reynolds}"), s.time() / t_max);
     }
     let s = fluid(&sim)?;
     let z = 0.5 * h;
@@ -645,7 +645,7 @@ pub fn cavity(
             figures: vec![fig],
             wall_s: wall,
             max_divergence_normalised: worst,
-            steps: s.steps,
+            steps: s.steps(),
         },
     ))
 }

@@ -198,12 +198,12 @@ pub fn run_array_at(
             .iter()
             .filter(|p| p.offset.iter().map(|o| o * o).sum::<f64>() < radius[0] * radius[0])
         {
-            interior_slip = interior_slip.max(fluid.velocity[axis].data[p.index].abs());
+            interior_slip = interior_slip.max(fluid.velocity()[axis].data()[p.index].abs());
         }
     }
-    let free = &fluid.face_masks().free[0];
-    let (sum, count) = fluid.velocity[0]
-        .data
+    let free = &fluid.face_masks().free()[0];
+    let (sum, count) = fluid.velocity()[0]
+        .data()
         .iter()
         .zip(free.iter())
         .filter(|(_, &f)| f)
@@ -330,7 +330,7 @@ pub fn run_isolated_with(
     while time < duration {
         let cfl_bound = sim
             .fluid()
-            .map_or(f64::NAN, |f| f.stable_dt(f.numerics.cfl));
+            .map_or(f64::NAN, |f| f.stable_dt(f.numerics().cfl));
         let step_dt = dt.min(0.95 * cfl_bound);
         if let Some(dem) = sim.dem_mut() {
             dem.set_time_step(proppant::dem::TimeStep::Fixed(step_dt))?;
@@ -354,7 +354,7 @@ pub fn run_isolated_with(
         }
     }
     let cd = resolved_scene::forces(&sim)?[0][0] / dynamic;
-    let cells_total = sim.fluid().map_or(0, |f| f.grid.cells());
+    let cells_total = sim.fluid().map_or(0, |f| f.grid().cells());
     Ok(IsolatedRun {
         cd,
         steps,

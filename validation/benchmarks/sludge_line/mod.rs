@@ -283,7 +283,7 @@ pub fn settle(
     let s = sludge_scene(c, model, controls)?;
     let end_time = s.time.end;
     let mut sim = scene::build(&s, SCENE_FILE)?;
-    let h = scene::fluid(&sim)?.grid.h;
+    let h = scene::fluid(&sim)?.grid().h;
     let count = scene::dem(&sim)?.particles().len();
     let extent = s.domain.size;
     let d = PARTICLE_DIAMETER;

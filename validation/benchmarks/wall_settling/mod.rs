@@ -219,7 +219,7 @@ pub fn stokes_ratio(setup: StokesSetup) -> Result<StokesRun> {
         steps: result.steps,
         converged: result.converged,
         last_change: result.last_change,
-        cells_total: fluid.grid.cells(),
+        cells_total: fluid.grid().cells(),
     })
 }
 
@@ -263,7 +263,7 @@ pub fn re7_velocity(d_over_a: f64, cells: f64, settle_time: f64) -> Result<(f64,
         }
         let cfl = sim
             .fluid()
-            .map_or(f64::NAN, |f| f.stable_dt(f.numerics.cfl));
+            .map_or(f64::NAN, |f| f.stable_dt(f.numerics().cfl));
         let dt = (0.3 * h / u).min(0.95 * cfl.min(viscous));
         if let Some(dem) = sim.dem_mut() {
             dem.set_time_step(proppant::dem::TimeStep::Fixed(dt))?;
