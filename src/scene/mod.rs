@@ -171,7 +171,9 @@ mod example_tests {
         let mut n = 0;
         for entry in std::fs::read_dir(&dir).unwrap() {
             let path = entry.unwrap().path();
-            if path.extension().is_some_and(|e| e == "toml") {
+            // sweep files (`proppant sweep`, `*_sweep.toml`) are no scenes: tests/sweep*.rs
+            let sweep = path.to_string_lossy().ends_with("_sweep.toml");
+            if path.extension().is_some_and(|e| e == "toml") && !sweep {
                 Scene::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 n += 1;
             }
