@@ -6,7 +6,7 @@
 use super::figure::{
     render_cost_svg, render_svg, CostFigure, CostPanel, CostPoint, CostSeries, Figure, GateLine,
 };
-use super::runner::sanitize;
+use super::runner::{git_commit, sanitize};
 use super::{benchmarks, BenchmarkResult, Row};
 use proppant::{Error, Result};
 use std::fmt::Write as _;
@@ -120,18 +120,6 @@ pub fn write_summary(path: &Path, results: &[BenchmarkResult]) -> Result<()> {
     }
     w.flush().map_err(|e| io_err(path, e))?;
     Ok(())
-}
-
-/// The commit of the working tree (`git describe --always --dirty`: a `-dirty` suffix when
-/// it has uncommitted changes), or "unknown" outside a git checkout.
-pub fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["describe", "--always", "--dirty", "--abbrev=7"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".to_string())
 }
 
 /// UTC date-time from the system clock (civil-from-days, Howard Hinnant's algorithm).

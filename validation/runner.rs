@@ -63,7 +63,7 @@ pub fn run_benchmark(bench: &dyn Benchmark, tier: Tier) -> BenchmarkResult {
         seed_section: bench.seed_section().to_string(),
         description: bench.description().to_string(),
         references: bench.references(),
-        commit: crate::report::git_commit(),
+        commit: git_commit(),
         ..BenchmarkResult::empty(bench.name(), tier)
     };
     let total_start = Instant::now();
@@ -161,4 +161,16 @@ pub fn sanitize(label: &str) -> String {
             }
         })
         .collect()
+}
+
+/// The commit of the working tree (`git describe --always --dirty`: a `-dirty` suffix when
+/// it has uncommitted changes), or "unknown" outside a git checkout.
+pub fn git_commit() -> String {
+    std::process::Command::new("git")
+        .args(["describe", "--always", "--dirty", "--abbrev=7"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown".to_string())
 }
