@@ -14,6 +14,7 @@ use proppant::coupling::unresolved::{SuspensionDragLaw, VoidFractionScheme};
 use proppant::scene::schema::{Coupling, CouplingModel, VelocitySampling};
 use proppant::scene::Scene;
 use proppant::Result;
+use rayon::prelude::*;
 
 /// The benchmark's scene (one quick-tier case), read as `proppant run` reads it.
 pub const SCENE: &str = include_str!("scene.toml");
@@ -376,12 +377,21 @@ impl Benchmark for TerminalVelocity {
             "time [s]",
             "settling speed [m/s]",
         );
-        for case in cases(x_over_d) {
+        // the cases are independent runs: run them side by side on the thread pool (each
+        // case's own result does not depend on it; its wall time then includes sharing the
+        // cores), and report them in the cases' order
+        let runs: Vec<Result<(Case, SettlingRun, f64)>> = cases(x_over_d)
+            .into_par_iter()
+            .map(|case| {
+                let started = std::time::Instant::now();
+                let s = settling_scene(x_over_d, &case, controls)?;
+                let run = settle(&s, controls.stop_height, progress, &case.label())?;
+                Ok((case, run, started.elapsed().as_secs_f64()))
+            })
+            .collect();
+        for outcome in runs {
+            let (case, run, wall) = outcome?;
             let label = case.label();
-            let started = std::time::Instant::now();
-            let s = settling_scene(x_over_d, &case, controls)?;
-            let run = settle(&s, controls.stop_height, progress, &label)?;
-            let wall = started.elapsed().as_secs_f64();
             let row = match case.tolerance_pct(x_over_d) {
                 Some(t) => {
                     Measurement::relative(&label, "terminal-velocity", run.mean_speed, v_t, t)
