@@ -892,6 +892,7 @@ mod tests {
             stage_seconds: Vec::new(),
             errors: Vec::new(),
             commit: String::new(),
+            seed_errors: Vec::new(),
         }
     }
 

@@ -280,6 +280,45 @@ pub trait Benchmark: Sync + Send {
     fn summary_figures(&self, _rows: &[Row]) -> Vec<Figure> {
         Vec::new()
     }
+    /// The errors the seed itself prints for this benchmark's cases (drawn beside the bars
+    /// and listed in the report's accuracy-cost summary). Default: none.
+    fn seed_errors(&self) -> Vec<SeedError> {
+        Vec::new()
+    }
+}
+
+/// An error the seed itself reports for a family of cases and one metric: a number printed
+/// in the seed (or the relative deviation of a printed value from its printed target),
+/// quoted with its section, table or figure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeedError {
+    /// Rows whose case starts with this carry the seed's error (empty: every case).
+    pub case_prefix: String,
+    /// The metric the seed's error compares with (exact name).
+    pub metric: String,
+    /// What the number is, short (e.g. "Model A, Di Felice, mean at x/d = 3.2").
+    pub what: String,
+    /// Per cent, or the metric's units for an `abs` metric (as the rows' `error_pct`).
+    pub error_pct: f64,
+    /// Where the seed prints it, and the printed text.
+    pub source: String,
+}
+
+impl SeedError {
+    pub fn new(case_prefix: &str, metric: &str, what: &str, error_pct: f64, source: &str) -> Self {
+        Self {
+            case_prefix: case_prefix.to_string(),
+            metric: metric.to_string(),
+            what: what.to_string(),
+            error_pct,
+            source: source.to_string(),
+        }
+    }
+
+    /// Whether this seed error belongs to rows of `case` and `metric`.
+    pub fn applies_to(&self, case: &str, metric: &str) -> bool {
+        self.metric == metric && case.starts_with(&self.case_prefix)
+    }
 }
 
 /// The result of one benchmark over all its resolutions (what the report is made from).
@@ -302,6 +341,10 @@ pub struct BenchmarkResult {
     /// empty in results stored before the field existed).
     #[serde(default)]
     pub commit: String,
+    /// The seed's own errors for this benchmark ([`Benchmark::seed_errors`]; empty in results
+    /// stored before the field existed).
+    #[serde(default)]
+    pub seed_errors: Vec<SeedError>,
 }
 
 impl BenchmarkResult {
@@ -321,6 +364,7 @@ impl BenchmarkResult {
             stage_seconds: Vec::new(),
             errors: Vec::new(),
             commit: String::new(),
+            seed_errors: Vec::new(),
         }
     }
 

@@ -64,6 +64,7 @@ pub fn run_benchmark(bench: &dyn Benchmark, tier: Tier) -> BenchmarkResult {
         description: bench.description().to_string(),
         references: bench.references(),
         commit: git_commit(),
+        seed_errors: bench.seed_errors(),
         ..BenchmarkResult::empty(bench.name(), tier)
     };
     let total_start = Instant::now();

@@ -317,6 +317,7 @@ fn synthetic() -> BenchmarkResult {
         stage_seconds: Vec::new(),
         errors: Vec::new(),
         commit: String::new(),
+        seed_errors: Vec::new(),
     }
 }
 

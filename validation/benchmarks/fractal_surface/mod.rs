@@ -416,6 +416,27 @@ impl Benchmark for FractalSurface {
         Ok(out)
     }
 
+    /// The deviation of the seed's average measured D_prof from the prescribed one, per
+    /// surface and estimator (section 4.4, Table 4.8: 1-D PSD 1.08 / 1.22 / 1.46 and
+    /// roughness-length 1.13 / 1.26 / 1.49 for D_prof 1.1 / 1.25 / 1.5), as the rows' relative
+    /// error 100 |average - (D-1)| / (D-1).
+    fn seed_errors(&self) -> Vec<crate::SeedError> {
+        let mut out = Vec::new();
+        // (D, seed's PSD average, seed's roughness-length average), Table 4.8.
+        for (d, psd, rl) in [(2.1, 1.08, 1.13), (2.25, 1.22, 1.26), (2.5, 1.46, 1.49)] {
+            let target: f64 = d - 1.0;
+            for (metric, name, avg) in [(PSD_METRIC, "PSD", psd), (RL_METRIC, "roughness-length", rl)] {
+                let what = format!("{name}, Table 4.8 average {avg} for D_prof {target}");
+                let text = format!(
+                    "seed 4.4, Table 4.8: D = {d} ({target} profile), 1-D {name} {avg} average"
+                );
+                // Relative deviation of the printed average from the prescribed D_prof.
+                let e = 100.0 * (avg - target).abs() / target;
+                out.push(crate::SeedError::new(&case_name(d), metric, &what, e, &text));
+            }
+        }
+        out
+    }
     fn summary_figures(&self, rows: &[Row]) -> Vec<Figure> {
         let mut fig = Figure::new(
             "table-4.8-all-sizes",

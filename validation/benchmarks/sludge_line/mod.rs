@@ -539,6 +539,27 @@ impl Benchmark for SludgeLine {
         out.figures.push(fig);
         Ok(out)
     }
+    /// The seed's mean errors against Richardson-Zaki over C = 10-50 % (section 4.2.2.3, Fig 4.4).
+    fn seed_errors(&self) -> Vec<crate::SeedError> {
+        let text = "seed 4.2.2.3 (Fig 4.4): errors \"from between 9.4 to 13.7 % with mean value of \
+                    11.4 % for Model A [...] 4.5 % to 19.6 % with a mean value of 13.4 % [...] Model B\"";
+        vec![
+            crate::SeedError::new(
+                "model-a-mean",
+                "mean-error-pct-abs",
+                "Model A, mean over C = 10-50 %",
+                11.4,
+                text,
+            ),
+            crate::SeedError::new(
+                "model-b-mean",
+                "mean-error-pct-abs",
+                "Model B, mean over C = 10-50 %",
+                13.4,
+                text,
+            ),
+        ]
+    }
     fn summary_figures(&self, rows: &[Row]) -> Vec<Figure> {
         let mut fig = Figure::new(
             "hindered-settling",

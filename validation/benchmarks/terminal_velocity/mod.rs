@@ -463,6 +463,22 @@ impl Benchmark for TerminalVelocity {
         }
         Ok(out)
     }
+    /// The seed's mean errors against eqs 1.1-1.3 at x/d = 3.2 (section 4.2.2.1, Fig 4.2),
+    /// for every sampling/scheme option of each model and drag law.
+    fn seed_errors(&self) -> Vec<crate::SeedError> {
+        let text = "seed 4.2.2.1 (Fig 4.2, x/d = 3.2): \"Di Felice drag model was found to have a mean \
+                    error of 1.7 and 1.3 % [...] for Model A and Model B, respectively. The Koch and \
+                    Hill drag model had a 1.8 and 12.3 % mean error for Model A and Model B\"";
+        [
+            ("model-a-difelice", "Model A, Di Felice, mean at x/d = 3.2", 1.7),
+            ("model-b-difelice", "Model B, Di Felice, mean at x/d = 3.2", 1.3),
+            ("model-a-kochhill", "Model A, Koch-Hill, mean at x/d = 3.2", 1.8),
+            ("model-b-kochhill", "Model B, Koch-Hill, mean at x/d = 3.2", 12.3),
+        ]
+        .iter()
+        .map(|(case, what, e)| crate::SeedError::new(case, "terminal-velocity", what, *e, text))
+        .collect()
+    }
     fn summary_figures(&self, rows: &[Row]) -> Vec<Figure> {
         let mut fig = Figure::new(
             "error-vs-mesh-ratio",
