@@ -108,6 +108,27 @@ pub struct CostPoint {
     pub gated: bool,
 }
 
+/// The Pareto-optimal points of (cost, error) pairs: a point is on the front when no other
+/// point has both a lower cost and a lower error. Returns their indices in order of cost
+/// (then error); points with a non-finite cost or error are never on it.
+pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let mut front: Vec<usize> = (0..points.len())
+        .filter(|&i| finite(&points[i]))
+        .filter(|&i| {
+            let (c, e) = points[i];
+            !points.iter().any(|q| finite(q) && q.0 < c && q.1 < e)
+        })
+        .collect();
+    front.sort_by(|&a, &b| {
+        points[a]
+            .0
+            .total_cmp(&points[b].0)
+            .then(points[a].1.total_cmp(&points[b].1))
+    });
+    front
+}
+
 /// The rows of one case (and metric) at the resolutions it was run, sorted by run time.
 #[derive(Debug, Clone)]
 pub struct CostSeries {
@@ -115,7 +136,7 @@ pub struct CostSeries {
     pub points: Vec<CostPoint>,
 }
 
-/// A gate's bar drawn as a horizontal dashed line.
+/// A horizontal line: a gate's bar (dashed) or the seed's own error (dotted).
 #[derive(Debug, Clone)]
 pub struct GateLine {
     pub value: f64,
@@ -131,6 +152,11 @@ pub struct CostPanel {
     pub y_label: String,
     pub series: Vec<CostSeries>,
     pub bars: Vec<GateLine>,
+    /// The seed's own errors, drawn as dotted horizontal lines labelled "seed".
+    pub seeds: Vec<GateLine>,
+    /// Draw the points unjoined and mark the Pareto front over all of them ([`pareto_front`]):
+    /// for a figure comparing several options of one scheme.
+    pub pareto: bool,
     /// Errors below this (round-off level, or exactly zero) are drawn at it, marked ▼.
     pub floor: f64,
     /// Panels with the same group (one metric family split over several panels) share
@@ -167,6 +193,9 @@ const PALETTE: [RGBColor; 8] = [
 ];
 
 const GREY: RGBColor = RGBColor(90, 90, 90);
+
+/// The seed's own error lines (dotted) when they belong to more than one series.
+const SEED_COLOUR: RGBColor = RGBColor(20, 20, 20);
 
 /// A perceptually ordered dark-blue -> teal -> yellow ramp (viridis-like endpoints).
 fn colour_map(t: f64) -> RGBColor {
@@ -501,17 +530,25 @@ struct Mark {
     size: i32,
 }
 
+/// How a line is stroked: data (solid), a gate's bar (dashed), the seed's error (dotted).
+#[derive(Clone, Copy, PartialEq)]
+enum LineKind {
+    Solid,
+    Dashed,
+    Dotted,
+}
+
 struct Line {
     points: Vec<(f64, f64)>,
     colour: RGBColor,
-    dashed: bool,
+    kind: LineKind,
     width: u32,
 }
 
 struct LegendEntry {
     colour: RGBColor,
-    /// `Some(dashed)` draws a line sample.
-    line: Option<bool>,
+    /// `Some(kind)` draws a line sample.
+    line: Option<LineKind>,
     marker: Option<(Shape, bool)>,
     text: String,
 }
@@ -526,8 +563,8 @@ struct Panel {
     marks: Vec<Mark>,
     /// (x, low, high, colour) vertical error bars.
     error_bars: Vec<(f64, f64, f64, RGBColor)>,
-    /// (y, text, colour): a value written above the right end of a horizontal bar.
-    bar_labels: Vec<(f64, String, RGBColor)>,
+    /// (y, text, colour, at the left end): a value written above one end of a horizontal line.
+    bar_labels: Vec<(f64, String, RGBColor, bool)>,
     legend: Vec<LegendEntry>,
 }
 
@@ -637,9 +674,14 @@ fn draw_legend<DB: DrawingBackend>(
                 .map_err(err)?;
             break;
         }
-        if let Some(dashed) = e.line {
-            if dashed {
-                for (a, b) in [(4, 10), (14, 20), (24, 30)] {
+        if let Some(kind) = e.line {
+            if kind != LineKind::Solid {
+                let pieces: &[(i32, i32)] = if kind == LineKind::Dashed {
+                    &[(4, 10), (14, 20), (24, 30)]
+                } else {
+                    &[(4, 6), (10, 12), (16, 18), (22, 24), (28, 30)]
+                };
+                for &(a, b) in pieces {
                     area.draw(&PathElement::new(
                         vec![(a, y), (b, y)],
                         e.colour.stroke_width(2),
@@ -732,12 +774,17 @@ where
         if l.points.len() < 2 {
             continue;
         }
-        if l.dashed {
+        if l.kind != LineKind::Solid {
+            let (size, gap) = if l.kind == LineKind::Dashed {
+                (8, 5)
+            } else {
+                (2, 4)
+            };
             chart
                 .draw_series(DashedLineSeries::new(
                     l.points.clone(),
-                    8,
-                    5,
+                    size,
+                    gap,
                     l.colour.stroke_width(l.width),
                 ))
                 .map_err(err)?;
@@ -762,13 +809,19 @@ where
         draw_mark(&mut chart, m)?;
     }
     mark(&plot_part, "close")?;
-    let label_style = TextStyle::from(("sans-serif", 12)).pos(Pos::new(HPos::Right, VPos::Bottom));
-    for (y, text, colour) in &p.bar_labels {
+    let right = TextStyle::from(("sans-serif", 12)).pos(Pos::new(HPos::Right, VPos::Bottom));
+    let left = TextStyle::from(("sans-serif", 12)).pos(Pos::new(HPos::Left, VPos::Bottom));
+    for (y, text, colour, at_left) in &p.bar_labels {
+        let (x, style) = if *at_left {
+            (p.x.lo, &left)
+        } else {
+            (p.x.hi, &right)
+        };
         chart
             .draw_series(std::iter::once(Text::new(
                 text.clone(),
-                (p.x.hi, *y),
-                label_style.color(colour),
+                (x, *y),
+                style.color(colour),
             )))
             .map_err(err)?;
     }
@@ -913,16 +966,16 @@ fn series_panel(fig: &Figure) -> Panel {
         let colour = PALETTE[k % PALETTE.len()];
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(keep).collect();
         let (line, marker, size) = match s.style {
-            SeriesStyle::Line => (Some(false), None, 0),
-            SeriesStyle::LineMarkers => (Some(false), Some((Shape::Circle, true)), 3),
+            SeriesStyle::Line => (Some(LineKind::Solid), None, 0),
+            SeriesStyle::LineMarkers => (Some(LineKind::Solid), Some((Shape::Circle, true)), 3),
             SeriesStyle::Markers => (None, Some((Shape::Circle, true)), 4),
-            SeriesStyle::Dashed => (Some(true), None, 0),
+            SeriesStyle::Dashed => (Some(LineKind::Dashed), None, 0),
         };
-        if let Some(dashed) = line {
+        if let Some(kind) = line {
             panel.lines.push(Line {
                 points: pts.clone(),
                 colour,
-                dashed,
+                kind,
                 width: 2,
             });
         }
@@ -971,6 +1024,7 @@ fn panel_values(p: &CostPanel) -> impl Iterator<Item = f64> + '_ {
         .iter()
         .flat_map(|s| s.points.iter().map(|q| q.error.max(p.floor)))
         .chain(p.bars.iter().map(|b| b.value))
+        .chain(p.seeds.iter().map(|b| b.value))
 }
 
 /// The panel of a cost figure, on the figure's shared time axis and its group's error range.
@@ -997,12 +1051,14 @@ fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis, y: (f64, f64)) -> Pa
             .iter()
             .map(|q| (q.wall_s.clamp(x.lo, x.hi), q.error.max(p.floor)))
             .collect();
-        panel.lines.push(Line {
-            points: pts.clone(),
-            colour,
-            dashed: false,
-            width: 2,
-        });
+        if !p.pareto {
+            panel.lines.push(Line {
+                points: pts.clone(),
+                colour,
+                kind: LineKind::Solid,
+                width: 2,
+            });
+        }
         for (q, at) in s.points.iter().zip(pts.iter()) {
             let floored = p.is_floored(q.error);
             any_floored |= floored;
@@ -1016,9 +1072,39 @@ fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis, y: (f64, f64)) -> Pa
         }
         panel.legend.push(LegendEntry {
             colour,
-            line: Some(false),
+            line: (!p.pareto).then_some(LineKind::Solid),
             marker: Some((shape, true)),
             text: s.label.clone(),
+        });
+    }
+    if p.pareto {
+        let all: Vec<(f64, f64)> = p
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .map(|q| (q.wall_s.clamp(x.lo, x.hi), q.error.max(p.floor)))
+            .collect();
+        let front: Vec<(f64, f64)> = pareto_front(&all).iter().map(|&i| all[i]).collect();
+        for at in &front {
+            panel.marks.push(Mark {
+                at: *at,
+                shape: Shape::Circle,
+                filled: false,
+                colour: BLACK,
+                size: 8,
+            });
+        }
+        panel.lines.push(Line {
+            points: front,
+            colour: BLACK,
+            kind: LineKind::Solid,
+            width: 1,
+        });
+        panel.legend.push(LegendEntry {
+            colour: BLACK,
+            line: Some(LineKind::Solid),
+            marker: Some((Shape::Circle, false)),
+            text: "Pareto front: no other point both cheaper and more accurate".to_string(),
         });
     }
     for b in &p.bars {
@@ -1026,15 +1112,32 @@ fn cost_panel(p: &CostPanel, x_label: &str, x: &TickedAxis, y: (f64, f64)) -> Pa
         panel.lines.push(Line {
             points: vec![(x.lo, b.value), (x.hi, b.value)],
             colour,
-            dashed: true,
+            kind: LineKind::Dashed,
             width: 2,
         });
         let value = b.label.split(" (").next().unwrap_or(&b.label);
         let value = value.strip_prefix("bar ").unwrap_or(value).to_string();
-        panel.bar_labels.push((b.value, value, colour));
+        panel.bar_labels.push((b.value, value, colour, false));
         panel.legend.push(LegendEntry {
             colour,
-            line: Some(true),
+            line: Some(LineKind::Dashed),
+            marker: None,
+            text: b.label.clone(),
+        });
+    }
+    for b in &p.seeds {
+        let colour = b.series.map_or(SEED_COLOUR, |k| PALETTE[k % PALETTE.len()]);
+        panel.lines.push(Line {
+            points: vec![(x.lo, b.value), (x.hi, b.value)],
+            colour,
+            kind: LineKind::Dotted,
+            width: 2,
+        });
+        let value = b.label.split(" (").next().unwrap_or(&b.label).to_string();
+        panel.bar_labels.push((b.value, value, colour, true));
+        panel.legend.push(LegendEntry {
+            colour,
+            line: Some(LineKind::Dotted),
             marker: None,
             text: b.label.clone(),
         });
@@ -1226,6 +1329,12 @@ mod tests {
                 label: "bar 1 %".into(),
                 series: None,
             }],
+            seeds: vec![GateLine {
+                value: 1.7,
+                label: "seed 1.7 % (mean)".into(),
+                series: None,
+            }],
+            pareto: false,
             floor: 1e-6,
             y_group: 0,
         };
@@ -1240,5 +1349,25 @@ mod tests {
         assert_eq!(svg.matches("<g class=\"plot-data\"").count(), 2);
         assert!(svg.contains("at or below 1.0e-6") && svg.contains("bar 1 %"));
         assert!(svg.contains("a caption"));
+        // The legend entry and the label at the line's left end.
+        assert!(svg.contains("seed 1.7 % (mean)") && svg.matches("seed 1.7 %").count() >= 2);
+    }
+
+    #[test]
+    fn pareto_front_keeps_the_points_nothing_beats_on_both() {
+        // (cost, error)
+        let pts = [
+            (1.0, 5.0), // cheapest: on the front
+            (2.0, 6.0), // beaten by (1, 5)
+            (3.0, 1.0), // on the front
+            (3.0, 2.0), // same cost as (3, 1): not both lower, so on the front
+            (4.0, 0.5), // on the front
+            (5.0, 0.7), // beaten by (4, 0.5)
+            (f64::NAN, 0.1),
+            (0.5, f64::INFINITY),
+        ];
+        assert_eq!(pareto_front(&pts), vec![0, 2, 3, 4]);
+        assert!(pareto_front(&[]).is_empty());
+        assert_eq!(pareto_front(&[(1.0, 1.0), (1.0, 1.0)]), vec![0, 1]);
     }
 }

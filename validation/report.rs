@@ -4,7 +4,8 @@
 //! threads produce the same report however they interleave.
 
 use super::figure::{
-    render_cost_svg, render_svg, CostFigure, CostPanel, CostPoint, CostSeries, Figure, GateLine,
+    pareto_front, render_cost_svg, render_svg, CostFigure, CostPanel, CostPoint, CostSeries,
+    Figure, GateLine,
 };
 use super::runner::{git_commit, sanitize};
 use super::{benchmarks, BenchmarkResult, Row};
@@ -51,7 +52,14 @@ pub fn load_results(out: &Path) -> Result<Vec<BenchmarkResult>> {
         }
         let text = fs::read_to_string(&path).map_err(|e| io_err(&path, e))?;
         match serde_json::from_str::<BenchmarkResult>(&text) {
-            Ok(r) => results.push(r),
+            Ok(mut r) => {
+                // Results stored before the field existed: the seed's errors are constants
+                // of the benchmark, so take them from it.
+                if r.seed_errors.is_empty() {
+                    r.seed_errors = bench.seed_errors();
+                }
+                results.push(r)
+            }
             Err(e) => eprintln!(
                 "warning: ignoring unreadable stored result {}: {}",
                 path.display(),
@@ -253,6 +261,23 @@ fn accuracy_cost(r: &BenchmarkResult) -> AccuracyCost {
     }
 }
 
+/// A seed error as printed (at most three significant digits: 1.7, 12.3, 1.82).
+fn fmt_seed(e: f64) -> String {
+    super::figure::tick_label(format!("{:.3}", e).parse().unwrap_or(e))
+}
+
+/// The summary table's "seed's error" cell: each seed error with what it is, or "-".
+fn seed_cell(r: &BenchmarkResult) -> String {
+    if r.seed_errors.is_empty() {
+        return "-".to_string();
+    }
+    r.seed_errors
+        .iter()
+        .map(|e| format!("{} ({})", fmt_seed(e.error_pct), e.what))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 fn fmt_err(e: Option<f64>) -> String {
     e.map_or_else(|| "—".to_string(), |e| format!("{:.3}", e))
 }
@@ -268,14 +293,14 @@ fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
          resolution run (the smallest characteristic size; the dearest run when sizes are not \
          known), with the largest relative error of its accuracy rows (gated or reported; \
          `abs` metrics, in their own units, are left out of both) and its wall time; and the known \
-         failures with their ceilings. The seed's own error is not among the rows a benchmark hands \
-         over, so it is not shown here (where a bar is the seed's own error, the section and the \
-         benchmark's README say so).\n"
+         failures with their ceilings. The seed's error: the errors the seed itself prints for these \
+         cases (per cent, or the metric's units for an `abs` metric; their sources in the section), \
+         \"-\" where the seed gives none.\n"
     );
     let _ = writeln!(
         md,
-        "| benchmark | seed | rows (failed) | cheapest resolution meeting every bar | its largest error % | its wall s | finest resolution | its largest error % | its wall s | known failures (ceilings) | total wall s |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|"
+        "| benchmark | seed section | seed's error | rows (failed) | cheapest resolution meeting every bar | its largest error % | its wall s | finest resolution | its largest error % | its wall s | known failures (ceilings) | total wall s |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in results {
         let failed = r.rows.iter().filter(|x| !x.passed).count();
@@ -314,10 +339,11 @@ fn write_accuracy_cost(md: &mut String, results: &[BenchmarkResult]) {
         };
         let _ = writeln!(
             md,
-            "| [{}](#{}) | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+            "| [{}](#{}) | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
             r.name,
             r.name,
             r.seed_section,
+            seed_cell(r),
             r.rows.len(),
             failed,
             c_label,
@@ -578,6 +604,88 @@ fn series_label(s: &CaseSeries, one_metric: bool) -> String {
     label
 }
 
+/// The gate's bars of a panel's series, one line per distinct bar (in the colour of its
+/// series when only one series carries it and the panel has several bars).
+fn gate_lines(series: &[CaseSeries], unit: &str) -> Vec<GateLine> {
+    let mut bars: Vec<(f64, Vec<usize>)> = Vec::new();
+    for (k, s) in series.iter().enumerate() {
+        for x in s.rows.iter().filter(|x| x.tolerance_pct.is_finite()) {
+            let t = x.tolerance_pct;
+            match bars
+                .iter_mut()
+                .find(|(v, _)| (v - t).abs() <= 1e-9 * t.abs().max(1e-300))
+            {
+                Some((_, owners)) if !owners.contains(&k) => owners.push(k),
+                Some(_) => {}
+                None => bars.push((t, vec![k])),
+            }
+        }
+    }
+    bars.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let several = bars.len() > 1;
+    bars.iter()
+        .map(|(v, owners)| {
+            let single = (owners.len() == 1).then(|| owners[0]);
+            let mut label = format!("bar {}{}", fmt_bar(*v), unit);
+            if let (true, Some(k)) = (several, single) {
+                let _ = write!(label, " ({})", series[k].case);
+            }
+            GateLine {
+                value: *v,
+                label,
+                series: single.filter(|_| several),
+            }
+        })
+        .collect()
+}
+
+/// The seed's own errors that belong to a panel's series, as dotted lines labelled "seed"
+/// (in the colour of its series when only one series carries it).
+fn seed_lines(r: &BenchmarkResult, series: &[CaseSeries], unit: &str) -> Vec<GateLine> {
+    let several = series.len() > 1;
+    r.seed_errors
+        .iter()
+        .filter(|e| e.error_pct.is_finite() && e.error_pct > 0.0)
+        .filter_map(|e| {
+            let owners: Vec<usize> = (0..series.len())
+                .filter(|&k| e.applies_to(&series[k].case, &series[k].metric))
+                .collect();
+            if owners.is_empty() {
+                return None;
+            }
+            let single = (owners.len() == 1).then(|| owners[0]);
+            Some(GateLine {
+                value: e.error_pct,
+                label: format!("seed {}{} ({})", fmt_bar(e.error_pct), unit, e.what),
+                series: single.filter(|_| several),
+            })
+        })
+        .collect()
+}
+
+fn cost_series(s: &CaseSeries, label: String) -> CostSeries {
+    CostSeries {
+        label,
+        points: s
+            .rows
+            .iter()
+            .map(|x| CostPoint {
+                wall_s: if x.wall_s > 0.0 { x.wall_s } else { 1e-6 },
+                error: x.error_pct,
+                gated: x.tolerance_pct.is_finite(),
+            })
+            .collect(),
+    }
+}
+
+fn y_label(abs: bool) -> String {
+    if abs {
+        "|error| [metric units]".to_string()
+    } else {
+        "error [%]".to_string()
+    }
+}
+
 /// The error-against-run-time figure of a result, or `None` when it has no gated accuracy row.
 fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> {
     if panels.is_empty() {
@@ -587,61 +695,17 @@ fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> 
     for p in panels {
         let one_metric = p.series.windows(2).all(|w| w[0].metric == w[1].metric);
         let unit = if p.abs { "" } else { " %" };
-        let mut bars: Vec<(f64, Vec<usize>)> = Vec::new();
-        for (k, s) in p.series.iter().enumerate() {
-            for x in s.rows.iter().filter(|x| x.tolerance_pct.is_finite()) {
-                let t = x.tolerance_pct;
-                match bars
-                    .iter_mut()
-                    .find(|(v, _)| (v - t).abs() <= 1e-9 * t.abs().max(1e-300))
-                {
-                    Some((_, owners)) if !owners.contains(&k) => owners.push(k),
-                    Some(_) => {}
-                    None => bars.push((t, vec![k])),
-                }
-            }
-        }
-        bars.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let several = bars.len() > 1;
-        let gate_lines = bars
-            .iter()
-            .map(|(v, owners)| {
-                let single = (owners.len() == 1).then(|| owners[0]);
-                let mut label = format!("bar {}{}", fmt_bar(*v), unit);
-                if let (true, Some(k)) = (several, single) {
-                    let _ = write!(label, " ({})", p.series[k].case);
-                }
-                GateLine {
-                    value: *v,
-                    label,
-                    series: single.filter(|_| several),
-                }
-            })
-            .collect();
         fig_panels.push(CostPanel {
             title: p.title.clone(),
-            y_label: if p.abs {
-                "|error| [metric units]".to_string()
-            } else {
-                "error [%]".to_string()
-            },
+            y_label: y_label(p.abs),
             series: p
                 .series
                 .iter()
-                .map(|s| CostSeries {
-                    label: series_label(s, one_metric),
-                    points: s
-                        .rows
-                        .iter()
-                        .map(|x| CostPoint {
-                            wall_s: if x.wall_s > 0.0 { x.wall_s } else { 1e-6 },
-                            error: x.error_pct,
-                            gated: x.tolerance_pct.is_finite(),
-                        })
-                        .collect(),
-                })
+                .map(|s| cost_series(s, series_label(s, one_metric)))
                 .collect(),
-            bars: gate_lines,
+            bars: gate_lines(&p.series, unit),
+            seeds: seed_lines(r, &p.series, unit),
+            pareto: false,
             floor: p.floor,
             y_group: p.group,
         });
@@ -658,6 +722,7 @@ fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> 
          (the row's wall time). Filled markers: gated rows; open markers: rows reported without a bar \
          (other resolutions of the same study). ▼: error at or below the panel's floor (round-off level \
          or zero; {} unless the legend says otherwise), drawn at the floor. Dashed: the gate's bar. \
+         Dotted, labelled seed: the seed's own error for those cases (its source in REPORT.md). \
          p: observed order, the least-squares slope of log error against log resolution size \
          (three or more points above the floor).",
         fmt_bar(ROUND_OFF_FLOOR)
@@ -673,6 +738,157 @@ fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> 
         x_label: "wall time of the run [s]".to_string(),
         panels: fig_panels,
         notes,
+    })
+}
+
+/// Words that name an option of a scheme at the end of a case name (void-fraction schemes,
+/// velocity samplings, IB forcings): cases that differ only in them are options of one set-up.
+pub const OPTION_WORDS: [&str; 7] = [
+    "divided",
+    "smoothed",
+    "kernel",
+    "sampling",
+    "cell",
+    "linear",
+    "quadratic",
+];
+
+/// A case name split into its set-up and its option: the trailing [`OPTION_WORDS`] (joined by
+/// `-` or spaces) are the option; empty when the case runs the library default.
+/// `model-a-difelice-divided-smoothed-sampling` -> (`model-a-difelice`, `divided-smoothed-sampling`),
+/// `array c=0.125 linear` -> (`array c=0.125`, `linear`), `array c=0.125` -> (`array c=0.125`, ``).
+pub fn split_option(case: &str) -> (&str, &str) {
+    let mut end = case.len();
+    while let Some(i) = case[..end].rfind(['-', ' ']) {
+        if OPTION_WORDS.contains(&&case[i + 1..end]) {
+            end = i;
+        } else {
+            break;
+        }
+    }
+    (&case[..end], case[end..].trim_start_matches(['-', ' ']))
+}
+
+/// One set-up (case without its option) and metric run with several options.
+struct OptionPanel<'a> {
+    base: String,
+    metric: String,
+    abs: bool,
+    /// One series per option, its rows in order of run time.
+    series: Vec<CaseSeries<'a>>,
+    floor: f64,
+}
+
+fn option_label(case: &str) -> &str {
+    match split_option(case).1 {
+        "" => "default",
+        o => o,
+    }
+}
+
+/// The set-ups of a result run with two or more options, per plotted metric.
+fn option_panels(r: &BenchmarkResult) -> Vec<OptionPanel<'_>> {
+    let metrics = plotted_metrics(r);
+    let mut panels: Vec<OptionPanel> = Vec::new();
+    for row in &r.rows {
+        if !metrics.contains(&row.metric) || !row.error_pct.is_finite() || row.error_pct < 0.0 {
+            continue;
+        }
+        let base = split_option(&row.case).0;
+        let k = match panels
+            .iter()
+            .position(|p| p.base == base && p.metric == row.metric)
+        {
+            Some(k) => k,
+            None => {
+                panels.push(OptionPanel {
+                    base: base.to_string(),
+                    metric: row.metric.clone(),
+                    abs: is_abs_metric(&row.metric),
+                    series: Vec::new(),
+                    floor: ROUND_OFF_FLOOR,
+                });
+                panels.len() - 1
+            }
+        };
+        let p = &mut panels[k];
+        match p.series.iter_mut().find(|s| s.case == row.case) {
+            Some(s) => s.rows.push(row),
+            None => p.series.push(CaseSeries {
+                metric: row.metric.clone(),
+                case: row.case.clone(),
+                rows: vec![row],
+                order: None,
+            }),
+        }
+    }
+    panels.retain(|p| p.series.len() >= 2);
+    for p in &mut panels {
+        let min_bar = p
+            .series
+            .iter()
+            .flat_map(|s| s.rows.iter())
+            .map(|x| x.tolerance_pct)
+            .filter(|t| t.is_finite() && *t > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        p.floor = ROUND_OFF_FLOOR.min(min_bar / 1000.0);
+        for s in &mut p.series {
+            s.rows.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+        }
+    }
+    panels
+}
+
+/// The rows on the Pareto front of an option panel, cheapest first.
+fn option_front<'a>(p: &OptionPanel<'a>) -> Vec<&'a Row> {
+    let rows: Vec<&Row> = p
+        .series
+        .iter()
+        .flat_map(|s| s.rows.iter().copied())
+        .collect();
+    let pts: Vec<(f64, f64)> = rows.iter().map(|x| (x.wall_s, x.error_pct)).collect();
+    pareto_front(&pts).into_iter().map(|i| rows[i]).collect()
+}
+
+/// The accuracy-cost figure of the options of one scheme, or `None` when no set-up was run
+/// with several options.
+fn options_figure(r: &BenchmarkResult, panels: &[OptionPanel]) -> Option<CostFigure> {
+    if panels.is_empty() {
+        return None;
+    }
+    let fig_panels = panels
+        .iter()
+        .enumerate()
+        .map(|(group, p)| {
+            let unit = if p.abs { "" } else { " %" };
+            CostPanel {
+                title: format!("{} · {}", p.base, p.metric),
+                y_label: y_label(p.abs),
+                series: p
+                    .series
+                    .iter()
+                    .map(|s| cost_series(s, option_label(&s.case).to_string()))
+                    .collect(),
+                bars: gate_lines(&p.series, unit),
+                seeds: seed_lines(r, &p.series, unit),
+                pareto: true,
+                floor: p.floor,
+                y_group: group,
+            }
+        })
+        .collect();
+    Some(CostFigure {
+        title: format!("{}: options compared, error against run time", r.name),
+        x_label: "wall time of the run [s]".to_string(),
+        panels: fig_panels,
+        notes: vec![format!(
+            "One panel per set-up run with several options (the case name's trailing option words; \
+             default: the case without one), every resolution of each option a point (filled: gated). \
+             Ringed and joined: the Pareto front, the points no other point beats on both run time \
+             and error, so the option that buys accuracy cheapest. Dashed: the gate's bars; dotted: \
+             the seed's own error. ▼: at or below the floor ({} unless the legend says otherwise).",
+            fmt_bar(ROUND_OFF_FLOOR)
+        )],
     })
 }
 
@@ -707,6 +923,30 @@ fn write_section(md: &mut String, r: &BenchmarkResult, out: &Path) -> Result<()>
         let _ = writeln!(md, "- {} — {}", rf.name, rf.source);
     }
     md.push('\n');
+    if !r.seed_errors.is_empty() {
+        let _ = writeln!(
+            md,
+            "The seed's own errors (drawn dotted on the figures):\n\n\
+             | cases | metric | seed's error | what | source |\n|---|---|---|---|---|"
+        );
+        for e in &r.seed_errors {
+            let cases = if e.case_prefix.is_empty() {
+                "all".to_string()
+            } else {
+                format!("`{}*`", e.case_prefix)
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} |",
+                cases,
+                e.metric,
+                fmt_seed(e.error_pct),
+                e.what,
+                e.source.replace('|', "/")
+            );
+        }
+        md.push('\n');
+    }
     for n in &r.notes {
         let _ = writeln!(md, "> {}\n", n);
     }
@@ -792,6 +1032,51 @@ fn write_section(md: &mut String, r: &BenchmarkResult, out: &Path) -> Result<()>
             );
         }
     }
+    let options = option_panels(r);
+    if let Some(fig) = options_figure(r, &options) {
+        let _ = writeln!(
+            md,
+            "Options of one scheme compared: the Pareto front (points no other point beats on both \
+             run time and error), cheapest first:\n"
+        );
+        let _ = writeln!(
+            md,
+            "| set-up | metric | options | front: option @ resolution (wall s, error) |\n|---|---|---|---|"
+        );
+        for p in &options {
+            let names: Vec<&str> = p.series.iter().map(|s| option_label(&s.case)).collect();
+            let front: Vec<String> = option_front(p)
+                .iter()
+                .map(|x| {
+                    format!(
+                        "{} @ {} ({:.3}, {:.4})",
+                        option_label(&x.case),
+                        x.resolution,
+                        x.wall_s,
+                        x.error_pct
+                    )
+                })
+                .collect();
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} |",
+                p.base,
+                p.metric,
+                names.join(", "),
+                front.join("; ")
+            );
+        }
+        md.push('\n');
+        let file = format!("{}-options-error-vs-runtime.svg", r.name);
+        let svg = render_cost_svg(&fig).map_err(|e| io_err(&out.join(&file), e))?;
+        let path = out.join(&file);
+        fs::write(&path, svg).map_err(|e| io_err(&path, e))?;
+        let _ = writeln!(
+            md,
+            "![options compared: error against run time]({})\n",
+            file
+        );
+    }
     if !r.stage_seconds.is_empty() {
         let _ = writeln!(md, "| stage | wall s |\n|---|---|");
         for (s, t) in &r.stage_seconds {
@@ -859,6 +1144,13 @@ pub fn results_from_summary(path: &Path, tier: crate::Tier) -> Result<Vec<Benchm
         }
         r.rows.push(row);
     }
+    // The seed's errors are constants of each benchmark, not in the CSV: take them from it.
+    let registry = benchmarks::all();
+    for r in &mut results {
+        if let Some(b) = registry.iter().find(|b| b.name() == r.name) {
+            r.seed_errors = b.seed_errors();
+        }
+    }
     Ok(results)
 }
 
@@ -907,6 +1199,25 @@ mod tests {
             ("psd".to_string(), false)
         );
         assert_eq!(family_of("vw/vt"), ("vw/vt".to_string(), false));
+    }
+
+    #[test]
+    fn options_are_the_trailing_option_words() {
+        assert_eq!(
+            split_option("model-a-difelice-divided-smoothed-sampling"),
+            ("model-a-difelice", "divided-smoothed-sampling")
+        );
+        assert_eq!(
+            split_option("model-b-kochhill-divided"),
+            ("model-b-kochhill", "divided")
+        );
+        assert_eq!(
+            split_option("array c=0.125 linear"),
+            ("array c=0.125", "linear")
+        );
+        assert_eq!(split_option("array c=0.125"), ("array c=0.125", ""));
+        assert_eq!(split_option("pp e=0.5 u=1"), ("pp e=0.5 u=1", ""));
+        assert_eq!(split_option("linear"), ("linear", ""));
     }
 
     #[test]

@@ -328,7 +328,8 @@ impl Benchmark for FractalProfile {
     /// The seed's average and peak errors of each estimator at 512 points, D_prof 1.1-1.9
     /// (section 4.4, Fig 4.14).
     fn seed_errors(&self) -> Vec<crate::SeedError> {
-        let text = "seed 4.4 (Fig 4.14, 512 points): \"Average and peak variance [...] for PSD analysis \
+        let text =
+            "seed 4.4 (Fig 4.14, 512 points): \"Average and peak variance [...] for PSD analysis \
                     is 0.87 % and 1.53 % [...] Roughness-Length [...] equal to 3.71 % and 6.88 %\"";
         vec![
             crate::SeedError::new("", PSD_METRIC, "PSD, average", 0.87, text),

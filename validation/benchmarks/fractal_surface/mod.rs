@@ -425,14 +425,23 @@ impl Benchmark for FractalSurface {
         // (D, seed's PSD average, seed's roughness-length average), Table 4.8.
         for (d, psd, rl) in [(2.1, 1.08, 1.13), (2.25, 1.22, 1.26), (2.5, 1.46, 1.49)] {
             let target: f64 = d - 1.0;
-            for (metric, name, avg) in [(PSD_METRIC, "PSD", psd), (RL_METRIC, "roughness-length", rl)] {
+            for (metric, name, avg) in [
+                (PSD_METRIC, "PSD", psd),
+                (RL_METRIC, "roughness-length", rl),
+            ] {
                 let what = format!("{name}, Table 4.8 average {avg} for D_prof {target}");
                 let text = format!(
                     "seed 4.4, Table 4.8: D = {d} ({target} profile), 1-D {name} {avg} average"
                 );
                 // Relative deviation of the printed average from the prescribed D_prof.
                 let e = 100.0 * (avg - target).abs() / target;
-                out.push(crate::SeedError::new(&case_name(d), metric, &what, e, &text));
+                out.push(crate::SeedError::new(
+                    &case_name(d),
+                    metric,
+                    &what,
+                    e,
+                    &text,
+                ));
             }
         }
         out

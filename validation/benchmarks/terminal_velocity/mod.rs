@@ -470,10 +470,26 @@ impl Benchmark for TerminalVelocity {
                     error of 1.7 and 1.3 % [...] for Model A and Model B, respectively. The Koch and \
                     Hill drag model had a 1.8 and 12.3 % mean error for Model A and Model B\"";
         [
-            ("model-a-difelice", "Model A, Di Felice, mean at x/d = 3.2", 1.7),
-            ("model-b-difelice", "Model B, Di Felice, mean at x/d = 3.2", 1.3),
-            ("model-a-kochhill", "Model A, Koch-Hill, mean at x/d = 3.2", 1.8),
-            ("model-b-kochhill", "Model B, Koch-Hill, mean at x/d = 3.2", 12.3),
+            (
+                "model-a-difelice",
+                "Model A, Di Felice, mean at x/d = 3.2",
+                1.7,
+            ),
+            (
+                "model-b-difelice",
+                "Model B, Di Felice, mean at x/d = 3.2",
+                1.3,
+            ),
+            (
+                "model-a-kochhill",
+                "Model A, Koch-Hill, mean at x/d = 3.2",
+                1.8,
+            ),
+            (
+                "model-b-kochhill",
+                "Model B, Koch-Hill, mean at x/d = 3.2",
+                12.3,
+            ),
         ]
         .iter()
         .map(|(case, what, e)| crate::SeedError::new(case, "terminal-velocity", what, *e, text))
