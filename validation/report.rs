@@ -656,7 +656,7 @@ fn seed_lines(r: &BenchmarkResult, series: &[CaseSeries], unit: &str) -> Vec<Gat
             let single = (owners.len() == 1).then(|| owners[0]);
             Some(GateLine {
                 value: e.error_pct,
-                label: format!("seed {}{} ({})", fmt_bar(e.error_pct), unit, e.what),
+                label: format!("seed {}{} ({})", fmt_seed(e.error_pct), unit, e.what),
                 series: single.filter(|_| several),
             })
         })
@@ -1096,7 +1096,8 @@ fn parse_num(text: &str) -> f64 {
 }
 
 /// Results rebuilt from a `summary.csv` alone (rows and, per resolution, the largest row wall
-/// time; sizes, figures and texts are not in the CSV, so observed orders cannot be computed).
+/// time; sizes, figures and texts are not in the CSV, so observed orders cannot be computed;
+/// the seed's section and errors of a registered benchmark are taken from it).
 /// Lets the report's tables and error-against-run-time figures be redrawn from a committed
 /// summary.
 pub fn results_from_summary(path: &Path, tier: crate::Tier) -> Result<Vec<BenchmarkResult>> {
@@ -1144,10 +1145,12 @@ pub fn results_from_summary(path: &Path, tier: crate::Tier) -> Result<Vec<Benchm
         }
         r.rows.push(row);
     }
-    // The seed's errors are constants of each benchmark, not in the CSV: take them from it.
+    // The seed's section and errors are constants of each benchmark, not in the CSV: take
+    // them from it.
     let registry = benchmarks::all();
     for r in &mut results {
         if let Some(b) = registry.iter().find(|b| b.name() == r.name) {
+            r.seed_section = b.seed_section().to_string();
             r.seed_errors = b.seed_errors();
         }
     }

@@ -431,6 +431,42 @@ fn committed_quick_report_figures_read_at_a_glance() {
         checked.len() >= results.len() - 1,
         "figures written: {checked:?}"
     );
+    // Options of one scheme compared where a benchmark runs several: terminal-velocity's
+    // schemes and samplings, the IB forcings.
+    for name in ["terminal-velocity", "ib-drag-verification", "wall-settling"] {
+        let file = format!("{name}-options-error-vs-runtime.svg");
+        assert!(
+            checked.iter().any(|(n, panels)| *n == file && *panels >= 2),
+            "no {file}: {checked:?}"
+        );
+    }
+    // The seed's own errors on the error-against-run-time figures, and in the summary table.
+    let tv = fs::read_to_string(out.join("terminal-velocity-error-vs-runtime.svg")).unwrap();
+    for seed in ["seed 1.7 %", "seed 1.3 %", "seed 1.8 %", "seed 12.3 %"] {
+        assert!(tv.contains(seed), "no {seed} line on terminal-velocity");
+    }
+    let fs_svg = fs::read_to_string(out.join("fractal-surface-error-vs-runtime.svg")).unwrap();
+    assert!(fs_svg.contains("seed 2.4 %") && fs_svg.contains("seed 0.667 %"));
+    let md = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    let header = md
+        .lines()
+        .find(|l| l.starts_with("| benchmark | seed section | seed's error |"))
+        .expect("the accuracy-cost summary with a seed's error column");
+    let cells = header.matches('|').count();
+    for r in &results {
+        let line = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| [{}](#{})", r.name, r.name)))
+            .unwrap_or_else(|| panic!("no summary row for {}", r.name));
+        assert_eq!(line.matches('|').count(), cells, "{line}");
+        let seed_cell = line.split('|').nth(3).unwrap().trim();
+        match r.name.as_str() {
+            "terminal-velocity" => assert!(seed_cell.starts_with("1.7 (Model A"), "{line}"),
+            "sludge-line" => assert!(seed_cell.contains("11.4") && seed_cell.contains("13.4")),
+            "dem-contact" => assert_eq!(seed_cell, "-"),
+            _ => {}
+        }
+    }
     // The stored results of a local quick run, with the benchmarks' own figures, if present.
     done(&out);
     let stored = report::load_results(&quick).expect("load stored results");
@@ -440,4 +476,71 @@ fn committed_quick_report_figures_read_at_a_glance() {
         check_dir(&out);
         done(&out);
     }
+}
+
+/// Options of one scheme on one figure: the Pareto front is ringed and listed, the seed's
+/// error drawn dotted and labelled, and a stored result without seed errors still loads.
+#[test]
+fn options_figure_marks_the_pareto_front_and_the_seed() {
+    let out = scratch("options");
+    let mut rows = Vec::new();
+    // (case, wall, error) at three resolutions: `linear` is cheap and coarse, the default
+    // dearer and more accurate, `quadratic` beaten by the default everywhere.
+    for (res, f) in [("a", 1.0), ("b", 2.0), ("c", 4.0)] {
+        rows.push(row("set", res, "speed", 8.0 / f, 5.0, 0.1 * f));
+        rows.push(row("set linear", res, "speed", 16.0 / f, 5.0, 0.05 * f));
+        rows.push(row("set quadratic", res, "speed", 20.0 / f, 5.0, 0.3 * f));
+    }
+    let mut result = BenchmarkResult {
+        rows,
+        resolutions: ["a", "b", "c"]
+            .iter()
+            .map(|l| (l.to_string(), f64::NAN, 0.0))
+            .collect(),
+        ..BenchmarkResult::empty("synthetic", Tier::Quick)
+    };
+    result.seed_errors = vec![proppant_validation::SeedError::new(
+        "set",
+        "speed",
+        "a printed mean",
+        3.5,
+        "a printed number",
+    )];
+    // The front: linear at 0.05 s (16 %), 0.1 s (8 %), 0.2 s (4 %); default at 0.1 s and 0.2 s
+    // (the same cost and error as linear's: neither beats the other on both) and 0.4 s (2 %).
+    // Quadratic never: default is cheaper and more accurate at each of its points.
+    let pts: Vec<(f64, f64)> = result
+        .rows
+        .iter()
+        .map(|x| (x.wall_s, x.error_pct))
+        .collect();
+    let front = proppant_validation::figure::pareto_front(&pts);
+    assert!(front
+        .iter()
+        .all(|&i| !result.rows[i].case.ends_with("quadratic")));
+    assert_eq!(front.len(), 6, "{front:?}");
+    report::write_report(&out, &[result]).expect("write the report");
+    let checked = check_dir(&out);
+    assert!(checked
+        .iter()
+        .any(|(n, p)| n == "synthetic-options-error-vs-runtime.svg" && *p == 1));
+    let svg = fs::read_to_string(out.join("synthetic-options-error-vs-runtime.svg")).unwrap();
+    assert!(svg.contains("Pareto front") && svg.contains("seed 3.5 % (a printed mean)"));
+    // One ring (an open black circle of radius 8) per front point.
+    assert_eq!(svg.matches(r#"r="8""#).count(), front.len(), "rings");
+    let md = fs::read_to_string(out.join("REPORT.md")).unwrap();
+    let line = md
+        .lines()
+        .find(|l| l.starts_with("| set | speed |"))
+        .expect("the front table");
+    assert!(line.contains("default, linear, quadratic"), "{line}");
+    assert!(line.contains("linear @ a (0.050, 16.0000)") && !line.contains("quadratic @"));
+    assert!(md.contains("| `set*` | speed | 3.5 | a printed mean | a printed number |"));
+    // A result stored before the seed errors existed still loads.
+    let json = serde_json::to_value(BenchmarkResult::empty("x", Tier::Quick)).unwrap();
+    let mut old = json.as_object().unwrap().clone();
+    old.remove("seed_errors");
+    let back: BenchmarkResult = serde_json::from_value(old.into()).expect("old result loads");
+    assert!(back.seed_errors.is_empty());
+    done(&out);
 }
