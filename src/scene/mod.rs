@@ -4,6 +4,7 @@
 pub mod build;
 pub mod check;
 pub mod derived;
+pub mod packing;
 pub mod placement;
 pub mod run;
 pub mod schema;

@@ -1,8 +1,10 @@
 //! Initial particle positions of a `[[particles]]` group: explicit centres, a
-//! face-centred cubic lattice, or random sequential addition without overlap.
-//! Centres stay at least one radius inside the region, so no sphere crosses it.
+//! face-centred cubic lattice, random sequential addition without overlap, or a random
+//! dense packing (`packing.rs`). Centres stay at least one radius inside the region, so
+//! no sphere crosses it, except along a periodic axis the dense packing spans.
 
-use super::schema::{Domain, ParticleGroup, Placement};
+use super::packing;
+use super::schema::{Domain, ParticleBoundary, ParticleGroup, Placement};
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -176,6 +178,61 @@ pub fn place_group(
                 }
             }
             Ok(all.split_off(existing.len()))
+        }
+        Placement::RandomDense => {
+            let count_field = field(if group.count.is_some() {
+                "count"
+            } else {
+                "volume_fraction"
+            });
+            let radii: Vec<f64> = (0..count).map(|_| draw_radius(&mut rng)).collect();
+            let solid: f64 = radii.iter().map(|r| 4.0 / 3.0 * PI * r.powi(3)).sum();
+            let fraction = solid / region_volume;
+            if fraction > packing::MAX_VOLUME_FRACTION {
+                return Err(Error::invalid(
+                    count_field,
+                    format!("{count} particles (volume fraction {fraction:.4})"),
+                    format!(
+                        "a solid fraction of the region in (0, {}] for placement = \"random-dense\"",
+                        packing::MAX_VOLUME_FRACTION
+                    ),
+                ));
+            }
+            // periodic where the region spans a periodic axis of the domain
+            let periodic = [0, 1, 2].map(|a| {
+                let tol = 1e-9 * domain.size[a];
+                domain.particle_boundary[a] == ParticleBoundary::Periodic
+                    && (lo[a] - domain.origin[a]).abs() <= tol
+                    && (hi[a] - domain.origin[a] - domain.size[a]).abs() <= tol
+            });
+            for a in 0..3 {
+                let shortest = packing::min_periodic_length(d_max);
+                if periodic[a] && hi[a] - lo[a] < shortest {
+                    return Err(Error::invalid(
+                        field("region"),
+                        format!("{lo:?} .. {hi:?}"),
+                        format!("at least {shortest} m (twice the largest diameter) along the periodic axis {a}"),
+                    ));
+                }
+            }
+            let obstacles: Vec<([f64; 3], f64)> =
+                existing.iter().map(|p| (p.position, p.radius)).collect();
+            let bx = packing::PackBox { lo, hi, periodic };
+            match packing::pack(&radii, &bx, &obstacles, &mut rng) {
+                Ok((centres, _sweeps)) => Ok(centres
+                    .into_iter()
+                    .zip(radii)
+                    .map(|(position, radius)| Placed { position, radius })
+                    .collect()),
+                Err(left) => Err(Error::invalid(
+                    count_field,
+                    format!("{count} particles (volume fraction {fraction:.4})"),
+                    format!(
+                        "what random-dense packing reaches in this region: {} pairs still overlap (by up to {:.2e} of their contact distance) after {} sweeps; use a lower fraction or a larger region",
+                        left.overlapping_pairs, left.worst_overlap, left.sweeps
+                    ),
+                )),
+            }
         }
         Placement::Explicit => unreachable!("handled above"),
     }
@@ -369,6 +426,100 @@ mod tests {
         let e = place_group(&g, 0, &domain(), &[], "s.toml").unwrap_err();
         assert!(
             e.to_string().contains("volume_fraction") && e.to_string().contains("lattice"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn random_dense_reaches_055_reproducibly_and_avoids_earlier_groups() {
+        let mut g = group(Placement::RandomDense, None, Some(0.55));
+        g.diameter = None;
+        g.diameter_range = Some([4e-4, 6e-4]);
+        let a = place_group(&g, 0, &domain(), &[], "s.toml").unwrap();
+        let b = place_group(&g, 0, &domain(), &[], "s.toml").unwrap();
+        assert_eq!(a, b);
+        let reached: f64 = a
+            .iter()
+            .map(|p| 4.0 / 3.0 * PI * p.radius.powi(3))
+            .sum::<f64>()
+            / 1e-6;
+        assert!((reached - 0.55).abs() < 0.01, "{reached}");
+        assert!(min_gap(&a) >= 0.0, "{}", min_gap(&a));
+        g.seed = 2;
+        assert_ne!(place_group(&g, 0, &domain(), &[], "s.toml").unwrap(), a);
+        // layers: a bed at 0.55 in the lower half, then a second group at 0.55 in a region
+        // that overlaps the bed's top by a diameter; the bed does not move
+        let mut lower = g.clone();
+        lower.region = Some(Region {
+            min: [0.0; 3],
+            max: [1e-2, 1e-2, 5e-3],
+        });
+        let first = place_group(&lower, 0, &domain(), &[], "s.toml").unwrap();
+        let mut upper = g.clone();
+        upper.region = Some(Region {
+            min: [0.0, 0.0, 4.5e-3],
+            max: [1e-2; 3],
+        });
+        let c = place_group(&upper, 1, &domain(), &first, "s.toml").unwrap();
+        assert!(c
+            .iter()
+            .all(|p| p.position[2] >= 4.5e-3 + p.radius && p.position[2] <= 1e-2 - p.radius));
+        let mut all = first;
+        all.extend(c);
+        assert!(min_gap(&all) >= 0.0, "{}", min_gap(&all));
+    }
+
+    #[test]
+    fn random_dense_is_periodic_across_a_periodic_domain() {
+        let mut d = domain();
+        d.particle_boundary[0] = ParticleBoundary::Periodic;
+        let mut g = group(Placement::RandomDense, None, Some(0.4));
+        g.region = None;
+        let p = place_group(&g, 0, &d, &[], "s.toml").unwrap();
+        // centres cross the seam on x, and no pair overlaps through it (nearest image)
+        assert!(p.iter().any(|q| q.position[0] < q.radius));
+        assert!(p
+            .iter()
+            .all(|q| q.position[0] >= 0.0 && q.position[0] < 1e-2));
+        let mut gap = f64::INFINITY;
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let mut dx = p[i].position[0] - p[j].position[0];
+                dx -= 1e-2 * (dx / 1e-2).round();
+                let d2 = dx * dx
+                    + (1..3)
+                        .map(|a| (p[i].position[a] - p[j].position[a]).powi(2))
+                        .sum::<f64>();
+                gap = gap.min(d2.sqrt() - p[i].radius - p[j].radius);
+            }
+        }
+        assert!(gap >= 0.0, "{gap}");
+    }
+
+    #[test]
+    fn random_dense_refuses_what_it_cannot_reach_by_name() {
+        // more than the limit, by count (the fraction of the drawn sizes)
+        let g = group(Placement::RandomDense, Some(1200), None);
+        let e = place_group(&g, 3, &domain(), &[], "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("particles[3].count") && e.contains("0.58") && e.contains("random-dense"),
+            "{e}"
+        );
+        // below the limit, but 6 centres in a cube of 0.9 diameters cannot all be a
+        // diameter apart (the best known spread of 6 points in a unit cube is
+        // 3 sqrt(2) / 4 = 1.06 < 1 / 0.9)
+        let mut g = group(Placement::RandomDense, None, Some(0.45));
+        g.region = Some(Region {
+            min: [0.0; 3],
+            max: [1.9e-3; 3],
+        });
+        let e = place_group(&g, 0, &domain(), &[], "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("particles[0].volume_fraction") && e.contains("still overlap"),
             "{e}"
         );
     }

@@ -218,11 +218,12 @@ pub struct ParticleGroup {
     pub diameter_range: Option<[f64; 2]>,
     /// How to place them.
     pub placement: Placement,
-    /// Box to fill (lattice / random) [m]; default: the whole domain.
+    /// Box to fill (lattice / random / random-dense) [m]; default: the whole domain.
     pub region: Option<Region>,
     /// Number of particles (random) ...
     pub count: Option<usize>,
-    /// ... or target solid volume fraction of the region, in (0, 0.74].
+    /// ... or target solid volume fraction of the region, in (0, 0.74] ((0, 0.58] for
+    /// random-dense).
     pub volume_fraction: Option<f64>,
     /// Explicit centres [m] (placement = "explicit").
     #[serde(default)]
@@ -230,7 +231,7 @@ pub struct ParticleGroup {
     /// Initial velocity [m/s].
     #[serde(default)]
     pub velocity: [f64; 3],
-    /// RNG seed for random placement.
+    /// RNG seed for random and random-dense placement.
     #[serde(default)]
     pub seed: u64,
     /// Immobile particles (e.g. fixed spheres in a stream, a fixed bed): they never move
@@ -248,12 +249,21 @@ fn is_zero3(value: &[f64; 3]) -> bool {
     *value == [0.0; 3]
 }
 
+/// How a group's centres are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Placement {
+    /// The given `positions`.
     Explicit,
+    /// A face-centred cubic lattice filling the region bottom-up.
     Lattice,
+    /// Random sequential addition without overlap; jams near a solid fraction 0.3-0.38.
     Random,
+    /// `"random-dense"`: random centres whose overlaps are relaxed away (no pair or wall
+    /// overlap left), isotropic, up to a solid fraction of 0.58 of the region; periodic on
+    /// the domain's periodic axes when the region spans them (src/scene/packing.rs).
+    /// 20 000 grains of 0.4-0.6 mm in a 15 x 15 mm walled box: 0.2 s at 0.30, 1.3 s at 0.55.
+    RandomDense,
 }
 
 /// An axis-aligned box [m].

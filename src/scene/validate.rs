@@ -316,25 +316,36 @@ fn validate_particles(c: &Checker, scene: &Scene, names: &[&str]) -> Result<(f64
                     c.inside(&f(&format!("positions[{i}]")), *p, d)?;
                 }
             }
-            Placement::Lattice | Placement::Random => match (g.count, g.volume_fraction) {
-                (Some(n), None) => {
-                    if n == 0 {
-                        return Err(c.err(&f("count"), n, "an integer >= 1"));
+            Placement::Lattice | Placement::Random | Placement::RandomDense => {
+                match (g.count, g.volume_fraction) {
+                    (Some(n), None) => {
+                        if n == 0 {
+                            return Err(c.err(&f("count"), n, "an integer >= 1"));
+                        }
+                    }
+                    (None, Some(phi)) => {
+                        if g.placement == Placement::RandomDense {
+                            let most = super::packing::MAX_VOLUME_FRACTION;
+                            if !(phi > 0.0 && phi <= most) {
+                                return Err(c.err(
+                                    &f("volume_fraction"),
+                                    phi,
+                                    &format!("(0, {most}] for placement = \"random-dense\""),
+                                ));
+                            }
+                        } else if !(phi > 0.0 && phi <= 0.74) {
+                            return Err(c.err(&f("volume_fraction"), phi, "(0, 0.74]"));
+                        }
+                    }
+                    _ => {
+                        return Err(c.err(
+                            &f("count"),
+                            "both or neither of count / volume_fraction",
+                            "exactly one of count, volume_fraction",
+                        ))
                     }
                 }
-                (None, Some(phi)) => {
-                    if !(phi > 0.0 && phi <= 0.74) {
-                        return Err(c.err(&f("volume_fraction"), phi, "(0, 0.74]"));
-                    }
-                }
-                _ => {
-                    return Err(c.err(
-                        &f("count"),
-                        "both or neither of count / volume_fraction",
-                        "exactly one of count, volume_fraction",
-                    ))
-                }
-            },
+            }
         }
     }
 
@@ -550,4 +561,49 @@ fn validate_dem(c: &Checker, dem: &Dem) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::Scene;
+
+    const PACKED: &str = r#"
+[domain]
+size = [6e-3, 6e-3, 6e-3]
+[[materials]]
+name = "sand"
+density = 2600.0
+youngs_modulus = 5e6
+poisson_ratio = 0.3
+restitution = 0.5
+friction = 0.6
+[[particles]]
+material = "sand"
+diameter_range = [4e-4, 6e-4]
+placement = "random-dense"
+volume_fraction = 0.55
+[time]
+end = 1e-3
+"#;
+
+    #[test]
+    fn random_dense_fraction_is_checked_against_its_own_limit() {
+        let s = Scene::from_toml_str(PACKED, "p.toml").unwrap();
+        let sim = crate::scene::build(&s, std::path::Path::new("p.toml")).unwrap();
+        let n = sim.dem().unwrap().particles().len();
+        // 0.55 of (6 mm)^3 in spheres of mean volume pi/6 E[d^3], E[d^3] = 1.3e-10 m^3
+        let expected = (0.55 * 216e-9 / (std::f64::consts::PI / 6.0 * 1.3e-10)).round() as usize;
+        assert_eq!(n, expected);
+        let too_dense = PACKED.replace("volume_fraction = 0.55", "volume_fraction = 0.6");
+        let e = Scene::from_toml_str(&too_dense, "p.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("particles[0].volume_fraction")
+                && e.contains("0.6")
+                && e.contains("(0, 0.58]")
+                && e.contains("random-dense"),
+            "{e}"
+        );
+    }
 }
