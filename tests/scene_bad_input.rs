@@ -120,9 +120,10 @@ fn each_bad_input_names_file_field_value_and_range() {
     }
 }
 
-/// `coupling.velocity_sampling`: optional (default `kernel`, CFDEM's sampling), `smoothed`
-/// selects the self-induced velocity correction, anything else is an error naming the value
-/// and the allowed ones.
+/// `coupling.velocity_sampling`: optional (default `kernel`, the scheme's own weights),
+/// `smoothed` selects the self-induced velocity correction, `cell` the centre cell's values
+/// (CFDEM's interpolation off), anything else is an error naming the value and the allowed
+/// ones.
 #[test]
 fn coupling_velocity_sampling_is_optional_and_checked() {
     use proppant::coupling::unresolved::VelocitySampling;
@@ -138,12 +139,21 @@ fn coupling_velocity_sampling_is_optional_and_checked() {
         sampling(&with("velocity_sampling = \"smoothed\"\n")),
         VelocitySampling::smoothed()
     );
-    let e = Scene::from_toml_str(&with("velocity_sampling = \"cell\"\n"), "bad.toml")
+    assert_eq!(
+        sampling(&with("velocity_sampling = \"cell\"\n")),
+        VelocitySampling::Cell
+    );
+    let e = Scene::from_toml_str(&with("velocity_sampling = \"nearest\"\n"), "bad.toml")
         .unwrap_err()
         .to_string();
     // serde names the `[coupling]` table, not the key, inside the tagged coupling enum
     // (as for `void_fraction`): the file, the table, the value and the allowed ones
-    for n in ["bad.toml", "[coupling]", "`cell`", "`kernel` or `smoothed`"] {
+    for n in [
+        "bad.toml",
+        "[coupling]",
+        "`nearest`",
+        "`kernel`, `smoothed`, `cell`",
+    ] {
         assert!(e.contains(n), "no {n:?} in {e}");
     }
 }

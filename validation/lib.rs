@@ -337,7 +337,7 @@ pub struct BenchmarkResult {
     pub stage_seconds: Vec<(String, f64)>,
     /// Errors from resolutions that failed to run (each also makes a failed row).
     pub errors: Vec<String>,
-    /// The git commit of the code that ran (`git describe --always --dirty` at the run;
+    /// The git commit of the code that ran (`runner::git_commit` at the run: `-dirty` if a tracked file outside reports/ had changes;
     /// empty in results stored before the field existed).
     #[serde(default)]
     pub commit: String,

@@ -164,14 +164,31 @@ pub fn sanitize(label: &str) -> String {
         .collect()
 }
 
-/// The commit of the working tree (`git describe --always --dirty`: a `-dirty` suffix when
-/// it has uncommitted changes), or "unknown" outside a git checkout.
+/// The commit of the working tree (`git rev-parse --short HEAD`), with a `-dirty` suffix when
+/// a tracked file outside `reports/` has uncommitted changes (a run rewrites its own report),
+/// or "unknown" outside a git checkout.
 pub fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["describe", "--always", "--dirty", "--abbrev=7"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".to_string())
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let Some(head) = git(&["rev-parse", "--short=7", "HEAD"]) else {
+        return "unknown".to_string();
+    };
+    let changed = git(&[
+        "status",
+        "--porcelain",
+        "--untracked-files=no",
+        "--",
+        ".",
+        ":(exclude)reports",
+    ]);
+    match changed {
+        Some(c) if !c.is_empty() => format!("{head}-dirty"),
+        _ => head,
+    }
 }
