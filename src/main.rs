@@ -140,6 +140,13 @@ fn run(scene: &Path, out: Option<PathBuf>, restart: Option<PathBuf>) -> ExitCode
                     .map_or(String::new(), |n| format!("; {n} neighbour-list builds"));
                 println!("time per stage (stages.csv): {}{builds}", parts.join(", "));
             }
+            if let Some((n, worst)) = summary.guard_overshoots.filter(|g| g.0 > 0) {
+                println!(
+                    "DEM time-step guard: {n} checks inside a CFD step found the auto step above the limit \
+                     (worst {worst:.3} x, allowed up to {} x); each next CFD step was re-fixed under it",
+                    proppant::dem::COUPLED_OVERSHOOT_LIMIT
+                );
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -60,3 +60,40 @@ fn an_auto_dem_step_holds_through_each_cfd_step_and_restarts_bit_identically() {
     resumed.run_steps(20).unwrap();
     assert!(sim.checkpoint().unwrap() == resumed.checkpoint().unwrap());
 }
+
+/// The sludge-line suspension packed densely at random (`placement = "random-dense"`, the
+/// realisation of seed 1964): inside a CFD step a collision speeds a grain past the refit's
+/// headroom, and the guard finds the auto step up to 1.116 x its limit. The run goes on (the
+/// overshoot is recorded and the next CFD step re-fixed); a step more than
+/// `COUPLED_OVERSHOOT_LIMIT` x the limit still stops it, naming the field.
+#[test]
+fn a_coupled_auto_step_overshoot_inside_a_cfd_step_is_recorded_and_a_large_one_refused() {
+    use proppant::dem::COUPLED_OVERSHOOT_LIMIT;
+    let (scene, path) = sludge_scene_with_auto_step();
+    let mut scene = scene;
+    let group = &mut scene.particles[0];
+    group.placement = proppant::scene::schema::Placement::RandomDense;
+    group.seed = 1964;
+    let mut sim = build(&scene, &path).unwrap();
+    sim.run_steps(7497)
+        .expect("the run goes on past small overshoots");
+    let (count, worst) = sim.dem().unwrap().guard_overshoots();
+    assert!(count > 0, "this realisation exercises the overshoot");
+    assert!(
+        worst > 1.0 && worst <= COUPLED_OVERSHOOT_LIMIT,
+        "{count} overshoots, worst {worst}"
+    );
+
+    // a grain 100 x faster than anything before: the step is far above the limit
+    let mut sim = build(&scene, &path).unwrap();
+    sim.step().unwrap();
+    {
+        let dem = sim.dem_mut().unwrap();
+        dem.particles_mut().velocity[0] = [0.0, 0.0, -5.0];
+        let err = dem.check_time_step().unwrap_err().to_string();
+        assert!(
+            err.contains("dem.time_step (auto, fixed for this CFD step)"),
+            "{err}"
+        );
+    }
+}

@@ -96,6 +96,8 @@ impl DemSystem {
             rebuild_pending,
             index_map,
             limits,
+            coupled_auto: _, // set again by the driver's refit before every coupled step
+            guard_overshoots: _, // diagnostics of this run (counted again after a restart)
             predicted_velocity,
             predicted_angular_velocity,
             previous_force,

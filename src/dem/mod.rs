@@ -55,6 +55,6 @@ pub use neighbor::NeighborList;
 pub use parameters::{DampingVelocity, DemParameters, TimeStep};
 pub use particles::{ParticleInit, Particles};
 pub use state::{DemSystem, StageTimers};
-pub use step::time_step::COUPLED_SPEED_HEADROOM;
+pub use step::time_step::{COUPLED_OVERSHOOT_LIMIT, COUPLED_SPEED_HEADROOM};
 pub use timestep::{hertz_time, rayleigh_time, TimeStepLimits};
 pub use walls::{PlaneWall, Wall, WallGeometry, WallHeightMap, WallMesh, WallShape};

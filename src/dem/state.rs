@@ -87,6 +87,11 @@ pub struct DemSystem {
     pub(in crate::dem) rebuild_pending: bool,
     pub(in crate::dem) index_map: Option<Vec<u32>>,
     pub(in crate::dem) limits: Option<TimeStepLimits>,
+    /// The step was re-fixed for a coupled CFD step (`refit_time_step_for_coupling`).
+    pub(in crate::dem) coupled_auto: bool,
+    /// In-step guard checks of a coupled auto step that found the step above the limit but
+    /// within [`crate::dem::COUPLED_OVERSHOOT_LIMIT`] of it, and the worst step / limit.
+    pub(in crate::dem) guard_overshoots: (u64, f64),
     pub(in crate::dem) predicted_velocity: Vec<[f64; 3]>,
     pub(in crate::dem) predicted_angular_velocity: Vec<[f64; 3]>,
     pub(in crate::dem) previous_force: Vec<[f64; 3]>,
@@ -150,6 +155,8 @@ impl DemSystem {
             rebuild_pending: true,
             index_map: None,
             limits: None,
+            coupled_auto: false,
+            guard_overshoots: (0, 0.0),
             predicted_velocity: Vec::new(),
             predicted_angular_velocity: Vec::new(),
             previous_force: Vec::new(),

@@ -50,6 +50,10 @@ pub struct RunSummary {
     pub stages: Vec<StageTime>,
     /// Neighbour-list builds of the DEM over the run (None without particles).
     pub neighbour_builds: Option<u64>,
+    /// Guard checks inside a coupled CFD step that found the auto DEM step above the
+    /// limit but within `dem::COUPLED_OVERSHOOT_LIMIT` of it, and the worst step / limit
+    /// (None without particles).
+    pub guard_overshoots: Option<(u64, f64)>,
 }
 
 /// Columns of `series.csv` common to every scene.
@@ -339,6 +343,7 @@ pub fn run_scene(
         checkpoint: checkpoint_path,
         stages,
         neighbour_builds: sim.dem().map(|d| d.neighbor_list().builds),
+        guard_overshoots: sim.dem().map(|d| d.guard_overshoots()),
     })
 }
 

@@ -15,6 +15,13 @@ use crate::{Error, Result};
 /// rebounds and settling transients of the chapter-4 scenes.
 pub const COUPLED_SPEED_HEADROOM: f64 = 1.5;
 
+/// How far above the guard's limit a coupled auto step may find itself inside one CFD step
+/// (a collision can speed a grain past the headroom) before the run stops: 1.25 x the limit
+/// still resolves a contact by 40 steps at hertz_fraction 0.02 (seed eq 3.5: 50 at the
+/// limit). Such a step is recorded ([`DemSystem::guard_overshoots`]) and the next CFD step's
+/// refit brings it back under the limit.
+pub const COUPLED_OVERSHOOT_LIMIT: f64 = 1.25;
+
 impl DemSystem {
     /// The Rayleigh and Hertz time scales of the current state and the largest allowed dt.
     pub fn time_step_limits(&self) -> TimeStepLimits {
@@ -113,7 +120,15 @@ impl DemSystem {
             ));
         }
         self.params.time_step = TimeStep::Fixed(limits.max_dt);
+        self.coupled_auto = true;
         Ok(())
+    }
+
+    /// In-step guard checks of a coupled auto step that found the step above the guard's
+    /// limit but within [`COUPLED_OVERSHOOT_LIMIT`] of it (the run went on, and the next
+    /// CFD step was re-fixed under the limit), and the worst step / limit among them.
+    pub fn guard_overshoots(&self) -> (u64, f64) {
+        self.guard_overshoots
     }
 
     /// Apply the guard: record the limits (in auto mode they set [`DemSystem::dt`]); in
@@ -132,12 +147,25 @@ impl DemSystem {
                 }
             }
             TimeStep::Fixed(dt) => {
-                if dt > limits.max_dt {
+                let ratio = dt / limits.max_dt;
+                if self.coupled_auto && ratio > 1.0 && ratio <= COUPLED_OVERSHOOT_LIMIT {
+                    // a coupled auto step inside its CFD step: recorded, re-fixed at the next
+                    self.guard_overshoots.0 += 1;
+                    self.guard_overshoots.1 = self.guard_overshoots.1.max(ratio);
+                } else if dt > limits.max_dt {
+                    let (field, allowed) = if self.coupled_auto {
+                        (
+                            "dem.time_step (auto, fixed for this CFD step)",
+                            COUPLED_OVERSHOOT_LIMIT,
+                        )
+                    } else {
+                        ("dem.time_step", 1.0)
+                    };
                     return Err(Error::invalid(
-                        "dem.time_step",
+                        field,
                         format!("{dt:e} s"),
                         format!(
-                            "<= {:e} s = min({} x T_Rayleigh = {} x {:e} s, {} x {} = {} x {:e} s at impact speed {:e} m/s)",
+                            "<= {allowed} x {:e} s = min({} x T_Rayleigh = {} x {:e} s, {} x {} = {} x {:e} s at impact speed {:e} m/s)",
                             limits.max_dt,
                             self.params.rayleigh_fraction,
                             self.params.rayleigh_fraction,
