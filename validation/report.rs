@@ -565,15 +565,47 @@ fn cost_panels(r: &BenchmarkResult) -> Vec<PanelRows<'_>> {
         } else {
             format!("{} metrics ({})", word, names.len())
         };
-        let count = series.len().div_ceil(MAX_SERIES_PER_PANEL);
-        let per = series.len().div_ceil(count.max(1)).max(1);
-        let mut rest = series;
-        let mut k = 0;
-        while !rest.is_empty() {
-            let tail = rest.split_off(per.min(rest.len()));
-            k += 1;
+        // small multiples by case family: the series of one set-up (a case without its
+        // option words) stay on one panel, set-ups packed in order until a panel would pass
+        // MAX_SERIES_PER_PANEL; a set-up with more series than that is cut into even chunks
+        let mut setups: Vec<(String, Vec<CaseSeries>)> = Vec::new();
+        for s in series {
+            let setup = split_option(&s.case).0.to_string();
+            match setups.iter_mut().find(|(name, _)| *name == setup) {
+                Some((_, list)) => list.push(s),
+                None => setups.push((setup, vec![s])),
+            }
+        }
+        let mut chunks: Vec<(Vec<String>, Vec<CaseSeries>)> = Vec::new();
+        for (setup, list) in setups {
+            if list.len() > MAX_SERIES_PER_PANEL {
+                let count = list.len().div_ceil(MAX_SERIES_PER_PANEL);
+                let per = list.len().div_ceil(count).max(1);
+                let mut rest = list;
+                while !rest.is_empty() {
+                    let tail = rest.split_off(per.min(rest.len()));
+                    chunks.push((vec![setup.clone()], rest));
+                    rest = tail;
+                }
+                continue;
+            }
+            match chunks.last_mut() {
+                Some((names, open)) if open.len() + list.len() <= MAX_SERIES_PER_PANEL => {
+                    names.push(setup);
+                    open.extend(list);
+                }
+                _ => chunks.push((vec![setup], list)),
+            }
+        }
+        let count = chunks.len();
+        for (k, (setups, series)) in chunks.into_iter().enumerate() {
             let title = if count > 1 {
-                format!("{} ({}/{})", base, k, count)
+                let named = setups.join(", ");
+                if named.chars().count() <= 40 && !named.is_empty() {
+                    format!("{base} · {named} ({}/{count})", k + 1)
+                } else {
+                    format!("{base} ({}/{count})", k + 1)
+                }
             } else {
                 base.clone()
             };
@@ -581,10 +613,9 @@ fn cost_panels(r: &BenchmarkResult) -> Vec<PanelRows<'_>> {
                 title,
                 group,
                 abs,
-                series: rest,
+                series,
                 floor,
             });
-            rest = tail;
         }
     }
     panels

@@ -346,7 +346,11 @@ fn synthetic_report_figures_read_at_a_glance() {
     // family.
     assert_eq!(cost.1, 5, "{checked:?}");
     let svg = fs::read_to_string(out.join("synthetic-error-vs-runtime.svg")).unwrap();
-    assert!(svg.contains("speed (1/2)") && svg.contains("speed (2/2)"));
+    // the two panels of one metric family, titled with the set-ups they hold when short
+    assert!(
+        svg.contains("speed") && svg.contains("(1/2)") && svg.contains("(2/2)"),
+        "two speed panels"
+    );
     assert!(svg.contains(
         "or no row gated): wall_time_per_step, speed_observed_order, cost: ns-per-step."
     ));
