@@ -1,18 +1,17 @@
 //! `ib-drag-verification` (seed section 3.1.4, eqs 3.24-3.34: verification of the resolved
 //! coupling): drag on fixed resolved spheres in a simple-cubic periodic array at Stokes flow
 //! against Zick & Homsy (1982) / Sangani & Acrivos (1982), for the default quadratic and the
-//! linear IB forcing; and (full tier) an isolated sphere at Re_p = 1-100 against an
-//! independent FEM solution ([`ISOLATED_FULL`]), a free sphere in the array, and a free
-//! sphere settling from rest ([`crate::setups::free_settling`]) against Clift-Grace-Weber.
-//! Resolution `x/d=<1/N>`: N nominal cells per diameter; the bar is 3 % at every
-//! resolution. The array and isolated-sphere cases are scenes (`array.toml`,
-//! `isolated.toml` in the benchmark's folder) built and stepped through the scene driver
-//! ([`crate::setups::resolved_scene`]). Set-up, references, bars, cost and the measurements:
+//! linear IB forcing (the full tier adds the fractions 0.027, 0.064 and 0.343). The free
+//! spheres of [`crate::setups::free_settling`] are tests until free resolved spheres are
+//! scenes (issue 19). The isolated sphere at Re_p = 1-100 against an independent FEM
+//! solution ([`ISOLATED_FULL`]) is a set-up of the tests and of issue 26's study, not a row:
+//! at 8 cells per diameter it costs 11-33 min a Reynolds number (the isolated sphere at
+//! Re_p = 54 in the seed's box is wake-drag's full-tier row). Resolution `x/d=<1/N>`: N
+//! nominal cells per diameter; the bar is 3 % at every resolution. The array and
+//! isolated-sphere cases are scenes (`array.toml`, `isolated.toml` in the benchmark's
+//! folder) built and stepped through the scene driver ([`crate::setups::resolved_scene`]). Set-up, references, bars, cost and the measurements:
 //! `validation/benchmarks/ib_drag_verification/README.md`.
 
-use crate::setups::free_settling::{
-    run_free_array, run_free_settling, FreeSettlingSetup, FULL_SIZE,
-};
 use crate::setups::resolved_scene::{self, Lateral, SteadyStop};
 use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
@@ -36,14 +35,12 @@ const ISOLATED_CSV: &str = include_str!(concat!(
 const FOLDER: &str = "ib_drag_verification";
 
 /// Gate (per cent) of the array K at every resolution (issue 7's 3 % at 10 cells per
-/// diameter, applied at 8, 10, 12 and 16 by issue 17).
+/// diameter, applied at 8, 10 and 12 by issue 17).
 const TOLERANCE_ARRAY: f64 = 3.0;
-/// Gate (per cent) of the isolated sphere's Cd at every resolution (issue 7 at 8 cells per
-/// diameter; every resolution by issue 17).
-const TOLERANCE_ISOLATED: f64 = 3.0;
-/// Gate (per cent) of the free-settling terminal velocity at every resolution (issue 7 at
-/// 10 cells per diameter; every resolution by issue 17).
-const TOLERANCE_FREE_SETTLING: f64 = 3.0;
+/// The full tier's array fractions: Zick & Homsy's from c = 0.027 (c = 0.001 and 0.01 are
+/// boxes of 8.1 d and 3.7 d a side, whose Stokes steady state alone would take the tier's
+/// budget at 10-12 cells per diameter: README, Cost).
+const FULL_FRACTIONS: [f64; 5] = [0.027, 0.064, 0.125, 0.216, 0.343];
 
 pub struct IbDragVerification;
 
@@ -365,14 +362,6 @@ pub fn run_isolated_with(
     })
 }
 
-/// Which isolated-sphere rows the full tier runs: up to 12 cells per diameter (16 would be
-/// 8e6 cells), Re = 1 (21 600 steps at 8 cells per diameter) at 8 only; the step counts and
-/// wall times behind this are in the README's measurements.
-fn isolated_runs_at(reynolds: f64, cells_per_diameter: f64) -> bool {
-    let max_cells = if reynolds < 10.0 { 8.0 } else { 12.0 };
-    cells_per_diameter <= max_cells + 1e-9
-}
-
 impl Benchmark for IbDragVerification {
     fn name(&self) -> &'static str {
         "ib-drag-verification"
@@ -383,32 +372,22 @@ impl Benchmark for IbDragVerification {
     fn description(&self) -> &'static str {
         "Fixed resolved spheres: Stokes drag K = F/(6 pi mu a U) of a simple-cubic periodic array \
          (U superficial, driven by a bulk-velocity-holding pressure gradient, marched to steady \
-         state) against Zick & Homsy (1982) / Sangani & Acrivos (1982); and (full tier) the drag \
-         coefficient of an isolated sphere at Re_p = 1, 10, 54, 100 in a 10 d x 10 d x 20 d box \
-         (uniform inlet 5 d upstream, outlet, periodic sides: the flow of slip walls, 0.8 % \
-         blockage) against an independent FEM solution; and (full tier) the terminal velocity of a free \
-         sphere settling from rest (d = 0.5 mm, rho_p = 2600, mu = 0.003) against the \
-         Clift-Grace-Weber drag. Forcing: interpolated direct forcing on the \
+         state) against Zick & Homsy (1982) / Sangani & Acrivos (1982), c = 0.125 and 0.216 \
+         (quick) and 0.027-0.343 (full). Forcing: interpolated direct forcing on the \
          MAC faces (default: quadratic profile on every first-layer face; array rows marked \
          `linear`: the linear profile on the covered first-layer faces), force by momentum exchange."
     }
     fn references(&self) -> Vec<Reference> {
-        vec![
-            Reference::new(
-                "Zick & Homsy (1982) Table 2; Sangani & Acrivos (1982) series",
-                "reference-data/zick_homsy_1982_simple_cubic_K.csv (printed, via the Basilisk test \
+        vec![Reference::new(
+            "Zick & Homsy (1982) Table 2; Sangani & Acrivos (1982) series",
+            "reference-data/zick_homsy_1982_simple_cubic_K.csv (printed, via the Basilisk test \
                  src/test/spheres.c; series computed from coefficients quoted in public code)",
-            ),
-            Reference::new(
-                "isolated sphere, independent axisymmetric FEM (and Clift, Grace & Weber 1978)",
-                "reference-data/isolated_sphere_cd_computed.csv (computed)",
-            ),
-        ]
+        )]
     }
     fn resolutions(&self, tier: Tier) -> Vec<Resolution> {
         let cells: &[f64] = match tier {
             Tier::Quick => &[8.0, 10.0, 12.0],
-            Tier::Full => &[8.0, 10.0, 12.0, 16.0],
+            Tier::Full => &[8.0, 10.0, 12.0],
         };
         cells
             .iter()
@@ -420,7 +399,7 @@ impl Benchmark for IbDragVerification {
         let mut out = RunOutput::default();
         let fractions: &[f64] = match tier {
             Tier::Quick => &[0.125, 0.216],
-            Tier::Full => &[0.001, 0.01, 0.027, 0.064, 0.125, 0.216, 0.343],
+            Tier::Full => &FULL_FRACTIONS,
         };
         let references = array_references();
         for (k, (forcing, suffix, c)) in super::ib_forcing_cases(fractions).enumerate() {
@@ -452,126 +431,22 @@ impl Benchmark for IbDragVerification {
                 run.k_from_gradient
             ));
         }
-        if tier == Tier::Full {
-            for (re, cd_ref) in isolated_references() {
-                if ![1.0, 10.0, 54.0, 100.0].contains(&re) || !isolated_runs_at(re, n) {
-                    continue;
-                }
-                let case = format!("isolated Re={re}");
-                progress.update(&case, 0.5);
-                let start = std::time::Instant::now();
-                let setup = IsolatedSetup {
-                    reynolds: re,
-                    cells_per_diameter: n,
-                    ..ISOLATED_FULL
-                };
-                let run = run_isolated_with(setup, &mut |_, _, _| {})?;
-                let cd = run.cd;
-                let tolerance = TOLERANCE_ISOLATED;
-                out.measurements.push(
-                    Measurement::relative(&case, "Cd", cd, cd_ref, tolerance)
-                        .with_wall_s(start.elapsed().as_secs_f64()),
-                );
-                out.notes.push(format!(
-                    "{case} {}: {} cells ({} d x {} d cross-section, {:?} sides, {} d up- and \
-                     {} d downstream), {} steps of dt <= {:.3e} s ({}, last change {:.1e}): \
-                     Cd = {cd:.4} vs {cd_ref} (FEM)",
-                    res.label,
-                    run.cells,
-                    setup.width,
-                    setup.width,
-                    setup.lateral,
-                    setup.upstream,
-                    setup.downstream,
-                    run.steps,
-                    run.dt,
-                    if run.converged {
-                        "steady"
-                    } else {
-                        "NOT converged"
-                    },
-                    run.last_change
-                ));
-            }
-            {
-                let case = "free-array c=0.064";
-                progress.update(case, 0.85);
-                let start = std::time::Instant::now();
-                let run = run_free_array(0.064, n, [0.25; 3], 200_000)?;
-                let tolerance = TOLERANCE_ARRAY;
-                out.measurements.push(
-                    Measurement::relative(case, "K", run.k, 2.81, tolerance)
-                        .with_wall_s(start.elapsed().as_secs_f64()),
-                );
-                out.notes.push(format!(
-                    "{case} {}: free sphere settling in the periodic array (Stokes, Re_p = {:.1e}), \
-                     {} cells per side, d/h = {:.2}, {} steps ({}): K = v_Stokes / v = {:.4} vs \
-                     2.81 (Zick & Homsy 1982)",
-                    res.label,
-                    run.reynolds,
-                    run.cells_per_side,
-                    run.cells_per_diameter,
-                    run.steps,
-                    if run.converged { "steady" } else { "NOT converged" },
-                    run.k
-                ));
-            }
-            if n <= 12.0 + 1e-9 {
-                let case = "free-settling Re=7.4";
-                progress.update(case, 0.9);
-                let start = std::time::Instant::now();
-                let setup = FreeSettlingSetup {
-                    cells_per_diameter: n,
-                    ..FULL_SIZE
-                };
-                let run = run_free_settling(setup, &mut |_, _| {})?;
-                let tolerance = TOLERANCE_FREE_SETTLING;
-                out.measurements.push(
-                    Measurement::relative(
-                        case,
-                        "v/v_t(CGW)",
-                        run.velocity / run.reference,
-                        1.0,
-                        tolerance,
-                    )
-                    .with_wall_s(start.elapsed().as_secs_f64()),
-                );
-                out.notes.push(format!(
-                    "{case} {}: free sphere from rest, periodic {} d x {} d x {} d box (blockage \
-                     {:.2} %), {} cells, {} steps, {} s: v = {:.5} m/s (Re_p = {:.2}) vs \
-                     v_t(CGW) = {:.5} m/s; fell {:.1} d; change over the last 10 % of the run \
-                     {:.2} %",
-                    res.label,
-                    setup.lateral,
-                    setup.lateral,
-                    setup.height,
-                    100.0 * run.blockage,
-                    run.cells,
-                    run.steps,
-                    setup.duration,
-                    run.velocity,
-                    run.reynolds,
-                    run.reference,
-                    run.fall_diameters,
-                    100.0 * run.last_change
-                ));
-            }
-        } else {
-            out.notes.push(format!(
-                "Quick tier: the free-settling row (issue 7 Done-when: a free sphere from rest \
-                 at {} cells per diameter in a {} d x {} d x {} d periodic box, ~2.3 million \
-                 cells x ~2400 explicit steps) runs in the full tier only.",
-                FULL_SIZE.cells_per_diameter,
-                FULL_SIZE.lateral,
-                FULL_SIZE.lateral,
-                FULL_SIZE.height
-            ));
+        if tier == Tier::Quick {
             out.notes.push(
-                "Quick tier: the isolated-sphere rows run in the full tier only. Measured at 8 cells \
-                 per diameter in the 0.8 %-blockage box (1.02e6 cells, 0.5 s per step on 2 cores): \
-                 steady after 750 steps at Re_p = 54 and 100 and 2200 at Re_p = 10, i.e. 6-18 min \
-                 per row against ~60 s for the quick tier; a 5 d cross-section (wake-drag quick) \
-                 has 3.1 % blockage and Cd = 1.639 at Re_p = 54 (FEM 1.5105)."
+                "The free spheres (settling in the array; settling from rest, issue 7) are not \
+                 rows of either tier until free resolved spheres are scenes (issue 19): their \
+                 set-ups (crate::setups::free_settling) step the solvers outside the scene \
+                 driver, and the settling box is ~1.2 million cells x ~2000 steps at 8 cells per \
+                 diameter. They run as tests (validation/tests/resolved_free_settling.rs)."
+                    .to_string(),
+            );
+            out.notes.push(
+                "The isolated sphere is not a row of either tier: measured at 8 cells per diameter \
+                 in the 0.8 %-blockage box (1.02e6 cells, 0.5 s per step on 2 cores) it is steady \
+                 after 750 steps at Re_p = 54 and 100 and 2200 at Re_p = 10, i.e. 11-33 min per \
+                 Reynolds number, more than the full tier's budget allows beside the rest; its \
+                 Re_p = 54 drag is wake-drag's isolated row (in the seed's 12.5 d box in the full \
+                 tier)."
                     .to_string(),
             );
         }

@@ -232,8 +232,11 @@ impl Benchmark for WakeDrag {
     }
     fn resolutions(&self, tier: Tier) -> Vec<Resolution> {
         let cells: &[f64] = match tier {
+            // The seed's box is 1.2-1.6 million cells at 8 cells per diameter (4-7 min a run
+            // on 2 cores), ~2.4 x that at 10 and ~40 x at 16: the full tier runs 8 only
+            // (README, Cost); quick gates 8 and 10 in its own box.
             Tier::Quick => &[8.0, 10.0],
-            Tier::Full => &[8.0, 10.0, 16.0],
+            Tier::Full => &[8.0],
         };
         cells
             .iter()
@@ -383,8 +386,8 @@ impl Benchmark for WakeDrag {
                  per diameter) and at 10, all gated, a 5 d x 5 d cross-section (blockage 3.1 %, \
                  shared by the isolated run), 3 d up- and downstream, 1.5 flow-through times; \
                  the box study (isolated Cd at widths 3 and 4 d here, 8 and 12.5 d in the full \
-                 tier) is a diagnostic; the seed's 5 mm section and L/d = 1.5, 2, 3, 5 at three \
-                 meshes are the full tier."
+                 tier) is a diagnostic; the seed's 5 mm section and L/d = 1.5, 2, 3, 5 at 8 cells \
+                 per diameter are the full tier."
                     .to_string(),
             );
         }

@@ -31,6 +31,8 @@ const DIAMETER: f64 = 5.0e-4;
 const FOLDER: &str = "wall_settling";
 /// Bar (per cent) of the Stokes rows for realised d/a <= 0.4 (issue 7).
 const TOLERANCE_PCT: f64 = 3.0;
+/// The full tier runs the free Re_p ~ 7 sphere at this resolution only.
+const RE7_CELLS_PER_DIAMETER: f64 = 8.0;
 /// Bar (per cent) for 0.4 < d/a <= 0.5: the 3 % of issue 7 plus the ~3 % by which Faxen's
 /// series departs from an independent FEM Stokes solution at d/a = 0.5
 /// (`reference-data/faxen_midplane_series_computed.csv`, header).
@@ -310,10 +312,11 @@ impl Benchmark for WallSettling {
     }
     fn resolutions(&self, tier: Tier) -> Vec<Resolution> {
         // Quick: d/a = 0.4 with the half gap a whole number of cells (10, 11, 12), so every
-        // resolution has exactly d/a = 0.4. Full: the seed's x/d = 0.1 and 0.05 plus 0.125.
+        // resolution has exactly d/a = 0.4. Full: the seed's x/d = 0.1 and 0.125 (the seed's
+        // 0.05 is 20 cells per diameter, ~95 min alone on 2 cores: README, Cost).
         let cells: &[f64] = match tier {
             Tier::Quick => &[8.0, 8.8, 9.6],
-            Tier::Full => &[8.0, 10.0, 20.0],
+            Tier::Full => &[8.0, 10.0],
         };
         cells
             .iter()
@@ -391,7 +394,9 @@ impl Benchmark for WallSettling {
                 run.last_change,
             ));
         }
-        if tier == Tier::Full {
+        // The free sphere at Re_p ~ 7 (a diagnostic): at 8 cells per diameter only in the full
+        // tier (d/a = 0.1 is a 0.6 million-cell box at 8 cells per diameter, 1.2 million at 10).
+        if tier == Tier::Full && (cells - RE7_CELLS_PER_DIAMETER).abs() < 1e-9 {
             let sphere = SettlingSphere::new(DIAMETER, 2600.0, 1000.0, 0.003);
             let v_t = terminal_velocity(&sphere, SingleSphereDrag::CliftGraceWeber)?;
             for r in [0.1, 0.3, 0.5, 0.7, 0.9] {
@@ -410,7 +415,8 @@ impl Benchmark for WallSettling {
                     res.label
                 ));
             }
-        } else {
+        }
+        if tier == Tier::Quick {
             out.notes.push(QUICK_NOTE.to_string());
         }
         Ok(out)
