@@ -280,7 +280,8 @@ fn label_format(ticks: &[f64], log: bool) -> LabelFormat {
 
 /// Tick positions for an axis over `lo..hi` (positive for a log axis): decades when the
 /// range holds at least three (thinned to at most seven), else 1-2-5 x 10^k, else
-/// 1..9 x 10^k, else evenly spaced values; never fewer than three ticks.
+/// 1..9 x 10^k (with 1.2 and 1.5 x 10^k where the range ends over 30 % beyond its outer
+/// labels), else evenly spaced values; never fewer than three ticks.
 pub fn axis_ticks(lo: f64, hi: f64, log: bool) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite() && hi > lo) {
         return Vec::new();
@@ -321,17 +322,32 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
         }
         return decades.iter().map(|k| 10f64.powi(*k)).collect();
     }
-    for mantissas in [
-        &[1.0, 2.0, 5.0][..],
-        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
-    ] {
-        let ticks: Vec<f64> = (k0..=k1)
+    let ticks_of = |mantissas: &[f64]| -> Vec<f64> {
+        (k0..=k1)
             .flat_map(|k| mantissas.iter().map(move |m| m * 10f64.powi(k)))
             .filter(|v| within(*v, lo, hi, true))
-            .collect();
-        if ticks.len() >= 3 {
-            return ticks;
-        }
+            .collect()
+    };
+    let coarse = ticks_of(&[1.0, 2.0, 5.0]);
+    if coarse.len() >= 3 {
+        return coarse;
+    }
+    // 1..9 x 10^k, with 1.2 and 1.5 x 10^k added where the range ends more than 30 % beyond
+    // its outer labels (a range of 3-14 would otherwise leave 10-14 unlabelled).
+    let covers = |t: &[f64]| match (t.first(), t.last()) {
+        (Some(first), Some(last)) => first / lo <= 1.3 && hi / last <= 1.3,
+        _ => false,
+    };
+    let units = ticks_of(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    if units.len() >= 3 && covers(&units) {
+        return units;
+    }
+    let fine = ticks_of(&[1.0, 1.2, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    if fine.len() >= 3 && covers(&fine) {
+        return fine;
+    }
+    if units.len() >= 3 {
+        return units;
     }
     linear_ticks(lo, hi)
 }
@@ -1247,6 +1263,14 @@ mod tests {
                 .map(|v| tick_label(*v))
                 .collect::<Vec<_>>(),
             ["3", "4", "5", "6"]
+        );
+        // Under a decade across a power of ten: 1.2 and 1.5 x 10^k label the top.
+        assert_eq!(
+            axis_ticks(2.8, 14.0, true)
+                .iter()
+                .map(|v| tick_label(*v))
+                .collect::<Vec<_>>(),
+            ["3", "4", "5", "6", "7", "8", "9", "10", "12"]
         );
         // Well under a decade: evenly spaced.
         let t = axis_ticks(4.2, 4.45, true);

@@ -709,8 +709,12 @@ fn cost_series(s: &CaseSeries, label: String) -> CostSeries {
     }
 }
 
-fn y_label(abs: bool) -> String {
-    if abs {
+/// The y label of a panel: a relative error in per cent, or an absolute error in the
+/// metric's units (percentage points when every metric of the panel is a percentage).
+fn y_label<'a>(abs: bool, mut metrics: impl Iterator<Item = &'a str>) -> String {
+    if abs && metrics.all(|m| m.contains("pct")) {
+        "|error| [percentage points]".to_string()
+    } else if abs {
         "|error| [metric units]".to_string()
     } else {
         "error [%]".to_string()
@@ -728,7 +732,7 @@ fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> 
         let unit = if p.abs { "" } else { " %" };
         fig_panels.push(CostPanel {
             title: p.title.clone(),
-            y_label: y_label(p.abs),
+            y_label: y_label(p.abs, p.series.iter().map(|s| s.metric.as_str())),
             series: p
                 .series
                 .iter()
@@ -894,7 +898,7 @@ fn options_figure(r: &BenchmarkResult, panels: &[OptionPanel]) -> Option<CostFig
             let unit = if p.abs { "" } else { " %" };
             CostPanel {
                 title: format!("{} · {}", p.base, p.metric),
-                y_label: y_label(p.abs),
+                y_label: y_label(p.abs, std::iter::once(p.metric.as_str())),
                 series: p
                     .series
                     .iter()
