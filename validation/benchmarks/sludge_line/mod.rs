@@ -25,6 +25,10 @@ pub const SCENE_FILE: &str = "validation/benchmarks/sludge_line/scene.toml";
 pub const PARTICLE_DIAMETER: f64 = 500e-6;
 /// Concentrations of Fig 4.4.
 pub const CONCENTRATIONS: [f64; 5] = [0.10, 0.20, 0.30, 0.40, 0.50];
+/// The full tier's concentrations: C = 40 % and 50 % are left out for cost (the seed's
+/// box at the DEM step of 2e-6 s: ~1000 s and ~3000 s per model, against ~520 s for
+/// C = 10-30 % together; README, Cost).
+pub const FULL_CONCENTRATIONS: [f64; 3] = [0.10, 0.20, 0.30];
 /// Bars on the mean error over the concentrations [%].
 const MODEL_A_MEAN_BAR_PCT: f64 = 8.0;
 const MODEL_B_MEAN_BAR_PCT: f64 = 10.0;
@@ -54,13 +58,14 @@ pub struct SludgeControls {
 }
 
 impl SludgeControls {
-    /// The seed's 8 x 8 x 24 mm (5 x 5 x 14 cells of 3.33 d = 8.3 x 8.3 x 23.3 mm), DEM dt
-    /// 2e-7 s x 100, C = 10-50 %.
+    /// The seed's 8 x 8 x 24 mm (5 x 5 x 14 cells of 3.33 d = 8.3 x 8.3 x 23.3 mm), the
+    /// scene's DEM step (as quick) x 10, i.e. the seed's CFD step of 2e-5 s, C = 10-30 %
+    /// ([`FULL_CONCENTRATIONS`]).
     pub fn full() -> Self {
         Self {
             cells: [5, 5, 14],
-            dem_dt: Some(2e-7),
-            dem_steps_per_cfd_step: 100,
+            dem_dt: None,
+            dem_steps_per_cfd_step: 10,
             min_end_time: 0.3,
             cell_crossings: 3.0,
         }
@@ -398,7 +403,7 @@ impl Benchmark for SludgeLine {
     fn description(&self) -> &'static str {
         "Batch settling of a suspension of 0.5 mm spheres (2600 kg/m^3) under the unresolved \
          coupling (Di Felice, divided void fraction, x_cfd = 3.33 d), Model A and B, at \
-         C = 10-50 %: periodic in x and y, no-slip fluid walls at top and bottom, particles \
+         C = 10-30 % (full tier; the seed's Fig 4.4 runs 10-50 %): periodic in x and y, no-slip fluid walls at top and bottom, particles \
          destroyed at the bottom. The settling rate of the uppermost 0.5 % of the particles \
          (at least 10), fitted from the time the line has left its top fluid cell to the end \
          (the run lasts that plus 1.5 (quick) or 2 (full) cell heights at the Richardson-Zaki \
@@ -444,7 +449,7 @@ impl Benchmark for SludgeLine {
         );
         let concentrations: &[f64] = match tier {
             Tier::Quick => &[0.10],
-            Tier::Full => &CONCENTRATIONS,
+            Tier::Full => &FULL_CONCENTRATIONS,
         };
         let label_c = |c: f64| format!("{}", (100.0 * c).round());
         let span = match concentrations {
