@@ -5,8 +5,8 @@
 
 use proppant::coupling::unresolved::forces::model_a_implicit_reaction;
 use proppant::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, SuspensionDragLaw, VelocitySampling,
-    VoidFractionScheme,
+    CoupledSimulation, CouplingModel, CouplingSettings, DragExchange, SuspensionDragLaw,
+    VelocitySampling, VoidFractionScheme,
 };
 use proppant::dem::{
     Boundary, DemParameters, DemSystem, Domain, Interaction, Material, MaterialTable, ParticleInit,
@@ -54,6 +54,7 @@ fn periodic_box(
         scheme,
         dem_steps_per_cfd_step: 20,
         velocity_sampling,
+        drag_exchange: DragExchange::Explicit,
     };
     CoupledSimulation::new(fluid, d, settings).unwrap()
 }
@@ -182,6 +183,7 @@ fn neutrally_buoyant_particle_at_rest_stays_at_rest() {
                 scheme,
                 dem_steps_per_cfd_step: 20,
                 velocity_sampling,
+                drag_exchange: DragExchange::Explicit,
             };
             let mut sim = CoupledSimulation::new(fluid, d, settings).unwrap();
             let weight = sim.dem().particles().mass[0] * 9.81;
@@ -231,6 +233,7 @@ fn removed_particles_do_not_enter_d_alpha_dt() {
             scheme: VoidFractionScheme::Divided,
             dem_steps_per_cfd_step: 20,
             velocity_sampling: VelocitySampling::Kernel,
+            drag_exchange: DragExchange::Explicit,
         };
         let mut sim = CoupledSimulation::new(fluid, d, settings).unwrap();
         let mut removed = false;

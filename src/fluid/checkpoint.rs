@@ -61,6 +61,7 @@ impl FluidSolver {
             void_fraction,
             void_fraction_previous,
             momentum_source,
+            drag_coefficient,
             volume_averaging: _, // from the scene's coupling
             numerics: _,         // from the scene
             time,
@@ -93,6 +94,7 @@ impl FluidSolver {
         for s in momentum_source {
             e.put(s);
         }
+        e.put(drag_coefficient);
         e.put(time);
         e.put(steps);
         e.put(forcing_acceleration);
@@ -118,6 +120,11 @@ impl FluidSolver {
         for s in &mut self.momentum_source {
             get_cells(d, s, "momentum source")?;
         }
+        get_cells(
+            d,
+            &mut self.drag_coefficient,
+            "implicit momentum-exchange coefficient",
+        )?;
         self.time = d.get()?;
         self.steps = d.get()?;
         self.forcing_acceleration = d.get()?;

@@ -44,6 +44,10 @@ pub struct FluidSolver {
     /// Cell-centred force density [N/m^3] added to the momentum right-hand side
     /// (the coupling writes -F_p here).
     pub(super) momentum_source: [Vec<f64>; 3],
+    /// Cell-centred momentum-exchange coefficient K [kg/(m^3 s)] of a semi-implicit drag
+    /// exchange: the momentum equation gains -K u, taken at the new velocity (CFDEM's
+    /// implicit Ksl term; zero unless a coupling writes it).
+    pub(super) drag_coefficient: Vec<f64>,
     /// Which equations are solved (seed section 3.1.3).
     pub(super) volume_averaging: VolumeAveraging,
     pub(super) numerics: Numerics,
@@ -123,6 +127,7 @@ impl FluidSolver {
             void_fraction: vec![1.0; n],
             void_fraction_previous: vec![1.0; n],
             momentum_source: std::array::from_fn(|_| vec![0.0; n]),
+            drag_coefficient: vec![0.0; n],
             volume_averaging: VolumeAveraging::Off,
             numerics: Numerics::default(),
             time: 0.0,
@@ -325,6 +330,17 @@ impl FluidSolver {
         &mut self.momentum_source
     }
 
+    /// The cell-centred implicit momentum-exchange coefficient K [kg/(m^3 s)]: the
+    /// momentum equation gains -K u at the new velocity.
+    pub fn drag_coefficient(&self) -> &[f64] {
+        &self.drag_coefficient
+    }
+
+    /// K to be written in place by a coupling (one non-negative value per cell).
+    pub fn drag_coefficient_mut(&mut self) -> &mut [f64] {
+        &mut self.drag_coefficient
+    }
+
     /// Bytes held by the main per-cell arrays (velocity, pressure, void fractions,
     /// momentum source).
     pub fn main_array_bytes(&self) -> usize {
@@ -336,6 +352,7 @@ impl FluidSolver {
             + self.p.capacity()
             + self.void_fraction.capacity()
             + self.void_fraction_previous.capacity()
+            + self.drag_coefficient.capacity()
             + self
                 .momentum_source
                 .iter()

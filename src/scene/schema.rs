@@ -344,6 +344,10 @@ pub enum Coupling {
         /// Fluid velocity and alpha_f the drag reads (default `kernel`, as CFDEM).
         #[serde(default)]
         velocity_sampling: VelocitySampling,
+        /// How the drag's reaction enters the fluid: `explicit` (the default) or
+        /// `semi-implicit` (`crate::coupling::unresolved::DragExchange`).
+        #[serde(default, skip_serializing_if = "DragExchangeName::is_default")]
+        drag_exchange: DragExchangeName,
     },
     /// Immersed-boundary CFD-DEM (cells about a tenth of a particle).
     Resolved {
@@ -373,6 +377,21 @@ pub enum VelocitySampling {
     Kernel,
     Smoothed,
     Cell,
+}
+
+/// The drag exchanges a scene can name (`crate::coupling::unresolved::DragExchange`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum DragExchangeName {
+    #[default]
+    Explicit,
+    SemiImplicit,
+}
+
+impl DragExchangeName {
+    fn is_default(&self) -> bool {
+        *self == DragExchangeName::Explicit
+    }
 }
 
 /// The `[dem]` section: which contact law acts between particles and with walls.

@@ -5,7 +5,8 @@ use super::resolved::ResolvedRun;
 use super::Physics;
 use crate::coupling::resolved::IbCoupling;
 use crate::coupling::unresolved::{
-    CoupledSimulation, CouplingModel, CouplingSettings, UnresolvedCoupling, VelocitySampling,
+    CoupledSimulation, CouplingModel, CouplingSettings, DragExchange, UnresolvedCoupling,
+    VelocitySampling,
 };
 use crate::dem::DemSystem;
 use crate::fluid::{FluidSolver, VolumeAveraging};
@@ -20,6 +21,7 @@ pub fn unresolved_settings(scene: &Scene) -> Option<CouplingSettings> {
         void_fraction,
         interval,
         velocity_sampling,
+        drag_exchange,
     } = &scene.coupling
     else {
         return None;
@@ -36,6 +38,10 @@ pub fn unresolved_settings(scene: &Scene) -> Option<CouplingSettings> {
             schema::VelocitySampling::Kernel => VelocitySampling::Kernel,
             schema::VelocitySampling::Smoothed => VelocitySampling::smoothed(),
             schema::VelocitySampling::Cell => VelocitySampling::Cell,
+        },
+        drag_exchange: match drag_exchange {
+            schema::DragExchangeName::Explicit => DragExchange::Explicit,
+            schema::DragExchangeName::SemiImplicit => DragExchange::SemiImplicit,
         },
     })
 }

@@ -44,6 +44,12 @@ pub trait FluidPhase {
     fn previous_void_fraction_mut(&mut self) -> Option<&mut [f64]> {
         None
     }
+    /// The cell-centred implicit momentum-exchange coefficient K [kg/(m^3 s)] the next
+    /// CFD step takes at the new velocity (-K u, [`DragExchange::SemiImplicit`]). `None`
+    /// (the default): the fluid has no implicit exchange term.
+    fn drag_coefficient_mut(&mut self) -> Option<&mut [f64]> {
+        None
+    }
 }
 
 /// What the coupling needs from a DEM system.
@@ -51,6 +57,8 @@ pub trait ParticlePhase {
     fn positions(&self) -> &[[f64; 3]];
     fn radii(&self) -> &[f64];
     fn velocities(&self) -> &[[f64; 3]];
+    /// Particle masses [kg].
+    fn masses(&self) -> &[f64];
     /// The force added at every DEM step (held by the coupling over its interval) [N].
     fn external_force_mut(&mut self) -> &mut [[f64; 3]];
     /// The DEM time step [s].
@@ -103,6 +111,35 @@ pub enum VelocitySampling {
     Cell,
 }
 
+/// How the drag's reaction enters the fluid's momentum equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum DragExchange {
+    /// The reaction -f_drag of the last evaluation as an explicit source (the seed's and
+    /// CFDEM's explicit coupling). The particle-fluid relative velocity then decays in one
+    /// CFD step by the factor 1 - dt (beta/m_p + K/(rho_f alpha_f)) (explicit Euler on both
+    /// phases, K = sum beta / V_c of the particle's cells), so the step is refused above
+    /// that exchange time (the factor would turn negative: overshoot, then divergence
+    /// past twice it).
+    Explicit,
+    /// The reaction split as CFDEM's implicit momentum exchange (Ksl in its UEqn): the
+    /// fluid receives sum beta (v_p - u_f^(n+1)) / V_c, i.e. K = sum beta / V_c taken at
+    /// the new fluid velocity, so the fluid's side is stable at any step; the particles
+    /// keep the held explicit force, so the CFD step is refused above the particle
+    /// response time m_p / beta. Unlike the explicit exchange the two impulses differ by
+    /// dt K (u_f^(n+1) - u_f at the particle), which vanishes in a steady state.
+    SemiImplicit,
+}
+
+impl DragExchange {
+    /// The scene-language name.
+    pub fn label(&self) -> &'static str {
+        match self {
+            DragExchange::Explicit => "explicit",
+            DragExchange::SemiImplicit => "semi-implicit",
+        }
+    }
+}
+
 impl VelocitySampling {
     /// The smoothed sampling with the smoothed scheme's default width.
     pub fn smoothed() -> Self {
@@ -135,6 +172,8 @@ pub struct CouplingSettings {
     /// pressure gradient and viscous term of Model A always use the kernel (their
     /// reaction enters the fluid through alpha_f).
     pub velocity_sampling: VelocitySampling,
+    /// How the drag's reaction enters the fluid (explicit by default).
+    pub drag_exchange: DragExchange,
 }
 
 impl CouplingSettings {
@@ -146,6 +185,7 @@ impl CouplingSettings {
             scheme: VoidFractionScheme::Divided,
             dem_steps_per_cfd_step: 100,
             velocity_sampling: VelocitySampling::Kernel,
+            drag_exchange: DragExchange::Explicit,
         }
     }
 
@@ -188,6 +228,12 @@ impl StageTimes {
 pub struct UnresolvedCoupling {
     pub settings: CouplingSettings,
     stencils: ParticleStencils,
+    /// beta [kg/s] of each particle at the last evaluation.
+    drag_coefficients: Vec<f64>,
+    /// K = sum beta w / V_c [kg/(m^3 s)] per cell at the last evaluation.
+    cell_drag_coefficient: Vec<f64>,
+    /// The shortest exchange time at the last evaluation [s] (see [`DragExchange`]).
+    exchange_time: f64,
     /// Gaussian stencils of [`VelocitySampling::Smoothed`] (empty otherwise).
     sampling_stencils: ParticleStencils,
     cell_velocity: [Vec<f64>; 3],
@@ -216,6 +262,9 @@ impl UnresolvedCoupling {
             settings,
             stencils: ParticleStencils::new(),
             sampling_stencils: ParticleStencils::new(),
+            drag_coefficients: Vec::new(),
+            cell_drag_coefficient: Vec::new(),
+            exchange_time: f64::INFINITY,
             cell_velocity: Default::default(),
             cell_pressure_gradient: Default::default(),
             cell_viscous_term: Default::default(),
@@ -239,6 +288,12 @@ impl UnresolvedCoupling {
     /// The stencils of the last coupling evaluation (for diagnostics and tests).
     pub fn stencils(&self) -> &ParticleStencils {
         &self.stencils
+    }
+
+    /// The shortest drag-exchange time of the last evaluation [s]: the CFD step must not
+    /// exceed it (see [`DragExchange`]).
+    pub fn exchange_time(&self) -> f64 {
+        self.exchange_time
     }
 
     /// The fluid velocity each particle's drag used at the last evaluation [m/s].
@@ -272,6 +327,7 @@ impl UnresolvedCoupling {
         self.reactions.resize(n, [0.0; 3]);
         self.on_particles.resize(n, [0.0; 3]);
         self.sampled_velocity.resize(n, [0.0; 3]);
+        self.drag_coefficients.resize(n, 0.0);
         match self.settings.velocity_sampling {
             VelocitySampling::Kernel => {}
             VelocitySampling::Interpolated => {
@@ -333,6 +389,7 @@ impl UnresolvedCoupling {
                 let f = particle_force(model, law, &props, radii[p], velocities[p], &at);
                 self.reactions[p] = f.explicit_reaction;
                 self.on_particles[p] = f.on_particle;
+                self.drag_coefficients[p] = f.drag_coefficient;
                 for d in 0..3 {
                     total[d] += f.on_particle[d];
                 }
@@ -345,8 +402,28 @@ impl UnresolvedCoupling {
             self.ids_at_evaluation.extend_from_slice(ids);
             self.radii_at_evaluation.extend_from_slice(dem.radii());
         }
+        self.check_exchange_time(fluid, dem, &props)?;
         dem.external_force_mut()
             .copy_from_slice(&self.on_particles[..n]);
+        let semi_implicit = self.settings.drag_exchange == DragExchange::SemiImplicit;
+        if semi_implicit {
+            // the fluid takes sum beta (v_p - u_f^(n+1)): the explicit part is
+            // -(reaction - beta u_s) = beta v_p - (the reaction's non-drag part)
+            for p in 0..n {
+                let beta = self.drag_coefficients[p];
+                for d in 0..3 {
+                    self.reactions[p][d] -= beta * self.sampled_velocity[p][d];
+                }
+            }
+            let Some(k) = fluid.drag_coefficient_mut() else {
+                return Err(Error::invalid(
+                    "coupling.drag_exchange",
+                    "semi-implicit",
+                    "\"explicit\" for this fluid (it has no implicit exchange term)",
+                ));
+            };
+            k.copy_from_slice(&self.cell_drag_coefficient);
+        }
         let source = fluid.momentum_source_mut();
         for s in source.iter_mut() {
             s.fill(0.0);
@@ -354,6 +431,81 @@ impl UnresolvedCoupling {
         self.stencils
             .distribute(&domain.grid, &self.reactions[..n], -1.0, source);
         self.times.coupling_forces += t1.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// K per cell from the particles' beta, then the shortest exchange time over the
+    /// particles; refuses the CFD step when it is longer (see [`DragExchange`]).
+    fn check_exchange_time(
+        &mut self,
+        fluid: &mut impl FluidPhase,
+        dem: &impl ParticlePhase,
+        props: &FluidProperties,
+    ) -> Result<()> {
+        let grid = fluid.domain().grid;
+        let inv_cell = 1.0 / grid.cell_volume();
+        let n = self.drag_coefficients.len();
+        self.cell_drag_coefficient.clear();
+        self.cell_drag_coefficient.resize(grid.cells(), 0.0);
+        for p in 0..n {
+            let beta = self.drag_coefficients[p];
+            for (c, w) in self.stencils.of(p) {
+                self.cell_drag_coefficient[c] += beta * w * inv_cell; // K = sum beta / V_c
+            }
+        }
+        let explicit = self.settings.drag_exchange == DragExchange::Explicit;
+        let alpha: &[f64] = fluid.void_fraction_mut();
+        let masses = dem.masses();
+        // (rate, particle, particle response time, fluid response time)
+        let mut worst = (0.0, usize::MAX, f64::INFINITY, f64::INFINITY);
+        for p in 0..n {
+            let beta = self.drag_coefficients[p];
+            if beta <= 0.0 || masses[p] <= 0.0 {
+                continue;
+            }
+            let particle_time = masses[p] / beta; // tau_p = m_p / beta
+            let mut fluid_time = f64::INFINITY;
+            if explicit {
+                let (mut k, mut a) = (0.0, 0.0);
+                for (c, w) in self.stencils.of(p) {
+                    k += w * self.cell_drag_coefficient[c];
+                    a += w * alpha[c];
+                }
+                if k > 0.0 {
+                    fluid_time = props.density * a / k; // tau_f = rho_f alpha_f / K
+                }
+            }
+            let rate = 1.0 / particle_time + 1.0 / fluid_time;
+            if rate > worst.0 {
+                worst = (rate, p, particle_time, fluid_time);
+            }
+        }
+        self.exchange_time = 1.0 / worst.0;
+        let dt = self.settings.dem_steps_per_cfd_step as f64 * dem.dt();
+        if dt > self.exchange_time {
+            let (_, p, particle_time, fluid_time) = worst;
+            let allowed = if explicit {
+                format!(
+                    "<= the explicit drag exchange time 1 / (beta/m_p + K/(rho_f alpha_f)) = \
+                     {:.4e} s at particle {p} (particle response time m_p/beta = \
+                     {particle_time:.4e} s, fluid response time rho_f alpha_f/K = \
+                     {fluid_time:.4e} s): lower time.dem_dt or coupling.interval, or set \
+                     coupling.drag_exchange = \"semi-implicit\"",
+                    self.exchange_time
+                )
+            } else {
+                format!(
+                    "<= the particle response time m_p/beta = {particle_time:.4e} s at \
+                     particle {p} (the semi-implicit exchange holds the particles' drag \
+                     explicit over the CFD step): lower time.dem_dt or coupling.interval"
+                )
+            };
+            return Err(Error::invalid(
+                "coupling CFD step (time.dem_dt x coupling.interval)",
+                format!("{dt:.4e} s"),
+                allowed,
+            ));
+        }
         Ok(())
     }
 
@@ -535,6 +687,9 @@ mod tests {
         }
         fn velocities(&self) -> &[[f64; 3]] {
             &self.v
+        }
+        fn masses(&self) -> &[f64] {
+            &self.m
         }
         fn external_force_mut(&mut self) -> &mut [[f64; 3]] {
             &mut self.f

@@ -67,6 +67,9 @@ pub struct ParticleForce {
     /// f_drag / alpha_f - rho_f V_p g (Model B, eq 3.23). In Model A the rest,
     /// -V_p (grad p + ... ), returns to the fluid through alpha_f in eq 3.18.
     pub explicit_reaction: [f64; 3],
+    /// beta [kg/s]: the drag's coefficient of the slip, f_drag = beta (u_f - v_p)
+    /// (Model A: the law's coefficient, eq 3.10 or 3.12; Model B: that over alpha_f).
+    pub drag_coefficient: f64,
 }
 
 /// The fluid force on a sphere of radius `radius` moving at `velocity`.
@@ -104,6 +107,7 @@ pub fn particle_force(
                     drag - volume * at.pressure_gradient[c] + volume * at.viscous_term[c];
                 out.explicit_reaction[c] = drag; // eq 3.22
             }
+            out.drag_coefficient = k;
         }
         CouplingModel::ModelB => {
             // CFDEM divides the drag coefficient by the void fraction (clamped as the law clamps it).
@@ -114,6 +118,7 @@ pub fn particle_force(
                 out.on_particle[c] = drag + buoyancy; // eq 3.21
                 out.explicit_reaction[c] = drag + buoyancy; // eq 3.23
             }
+            out.drag_coefficient = k / eps;
         }
     }
     out

@@ -17,7 +17,8 @@ pub mod kernel;
 pub mod simulation;
 
 pub use coupled::{
-    CouplingSettings, FluidPhase, ParticlePhase, StageTimes, UnresolvedCoupling, VelocitySampling,
+    CouplingSettings, DragExchange, FluidPhase, ParticlePhase, StageTimes, UnresolvedCoupling,
+    VelocitySampling,
 };
 pub use drag::{SuspensionDrag, SuspensionDragLaw};
 pub use forces::{particle_force, CouplingModel, FluidAtParticle, FluidProperties, ParticleForce};

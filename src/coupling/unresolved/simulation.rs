@@ -44,6 +44,9 @@ impl FluidPhase for FluidSolver {
     fn previous_void_fraction_mut(&mut self) -> Option<&mut [f64]> {
         Some(FluidSolver::void_fraction_previous_mut(self))
     }
+    fn drag_coefficient_mut(&mut self) -> Option<&mut [f64]> {
+        Some(FluidSolver::drag_coefficient_mut(self))
+    }
 }
 
 impl ParticlePhase for DemSystem {
@@ -55,6 +58,9 @@ impl ParticlePhase for DemSystem {
     }
     fn velocities(&self) -> &[[f64; 3]] {
         &self.particles().velocity
+    }
+    fn masses(&self) -> &[f64] {
+        &self.particles().mass
     }
     fn external_force_mut(&mut self) -> &mut [[f64; 3]] {
         &mut self.particles_mut().external_force

@@ -160,6 +160,7 @@ impl FluidSolver {
         if self.void_fraction.len() != n
             || self.void_fraction_previous.len() != n
             || self.momentum_source.iter().any(|m| m.len() != n)
+            || self.drag_coefficient.len() != n
         {
             return Err(Error::invalid(
                 "fluid coupling fields length",
@@ -187,6 +188,17 @@ impl FluidSolver {
                 "fluid.momentum_source",
                 "non-finite",
                 "finite [N/m^3]",
+            ));
+        }
+        if let Some(k) = self
+            .drag_coefficient
+            .iter()
+            .find(|k| !(k.is_finite() && **k >= 0.0))
+        {
+            return Err(Error::invalid(
+                "fluid.drag_coefficient",
+                k,
+                "finite and >= 0 [kg/(m^3 s)]",
             ));
         }
         Ok(())

@@ -117,6 +117,7 @@ impl FluidSolver {
         let forcing_axis = self.forcing.map(|f| f.axis);
         let g_force = self.forcing_acceleration;
         let has_source = self.momentum_source.iter().flatten().any(|v| *v != 0.0);
+        let has_implicit_drag = self.drag_coefficient.iter().any(|k| *k != 0.0);
         // predictor right-hand side into star
         for d in 0..3 {
             let f = &self.velocity[d];
@@ -158,6 +159,17 @@ impl FluidSolver {
                     star.data[c] *= self.alpha_face_previous[d][c] / alpha_now;
                 }
                 star.data[c] += dt * e;
+                if has_implicit_drag {
+                    // the exchange -K u* at the new velocity (CFDEM's implicit Ksl):
+                    // u* (1 + dt K / (rho alpha_f)) = u^n + dt (e + S / (rho alpha_f))
+                    let k = &self.drag_coefficient;
+                    let k_face = match (ff.left, ff.right) {
+                        (NO_CELL, NO_CELL) => 0.0,
+                        (a, NO_CELL) | (NO_CELL, a) => k[a],
+                        (a, b) => 0.5 * (k[a] + k[b]),
+                    };
+                    star.data[c] /= 1.0 + dt * k_face / (rho * alpha_now);
+                }
             }
             self.star[d] = star;
         }

@@ -49,8 +49,14 @@ impl FluidSolver {
             } else {
                 self.void_fraction[c]
             };
+            // the net source S - K u (K: the semi-implicit drag exchange, zero otherwise)
+            let u = if self.drag_coefficient[c] != 0.0 {
+                self.cell_velocity(c)
+            } else {
+                [0.0; 3]
+            };
             let m = (0..3)
-                .map(|d| self.momentum_source[d][c].powi(2))
+                .map(|d| (self.momentum_source[d][c] - self.drag_coefficient[c] * u[d]).powi(2))
                 .sum::<f64>()
                 .sqrt();
             s = s.max(m / (self.density * a));

@@ -130,7 +130,13 @@ pub fn run_array_at(
     }
     let diameter = 1.0e-3;
     let box_side = diameter * (PI / (6.0 * c)).cbrt();
-    let n = (nominal_cells * box_side / diameter).round().max(1.0) as usize;
+    // whole cells per side, nearest to the nominal resolution but never below the IB's
+    // minimum (c = 0.027 at 8 nominal: 21 cells = 7.83 per diameter, so 22)
+    let sides = box_side / diameter;
+    let n = (nominal_cells * sides)
+        .round()
+        .max((MIN_CELLS_PER_DIAMETER * sides - 1e-9).ceil())
+        .max(1.0) as usize;
     let h = box_side / n as f64;
     let cells = diameter / h;
     if cells < MIN_CELLS_PER_DIAMETER {

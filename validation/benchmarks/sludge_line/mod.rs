@@ -11,7 +11,7 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::scene::schema::{Coupling, CouplingModel, Placement, TimeStep};
+use proppant::scene::schema::{AutoKeyword, Coupling, CouplingModel, Placement, TimeStep};
 use proppant::scene::Scene;
 use proppant::Result;
 use rand::{Rng, SeedableRng};
@@ -46,8 +46,9 @@ const RSA_LIMIT: f64 = 0.35;
 pub struct SludgeControls {
     /// Cells across x and y, and along z, at x_cfd = 3.33 d.
     pub cells: [usize; 3],
-    /// DEM step: None = the scene's (the time-step guard's, `dem_dt = "auto"`) [s].
-    pub dem_dt: Option<f64>,
+    /// DEM step: None = the scene's (2e-6 s), `Some(TimeStep::Auto(..))` = the time-step
+    /// guard's (`dem_dt = "auto"`, re-fixed before each CFD step).
+    pub dem_dt: Option<TimeStep>,
     pub dem_steps_per_cfd_step: usize,
     /// The run lasts at least this long [s] ...
     pub min_end_time: f64,
@@ -59,12 +60,13 @@ pub struct SludgeControls {
 
 impl SludgeControls {
     /// The seed's 8 x 8 x 24 mm (5 x 5 x 14 cells of 3.33 d = 8.3 x 8.3 x 23.3 mm), the
-    /// scene's DEM step (as quick) x 10, i.e. the seed's CFD step of 2e-5 s, C = 10-30 %
-    /// ([`FULL_CONCENTRATIONS`]).
+    /// time-step guard's DEM step (`"auto"`; the scene's fixed 2e-6 s was refused there at
+    /// C = 10 %, a grain at 0.25 m/s: limit 1.80e-6 s) x 10, about the seed's CFD step of
+    /// 2e-5 s, C = 10-30 % ([`FULL_CONCENTRATIONS`]).
     pub fn full() -> Self {
         Self {
             cells: [5, 5, 14],
-            dem_dt: None,
+            dem_dt: Some(TimeStep::Auto(AutoKeyword::Auto)),
             dem_steps_per_cfd_step: 10,
             min_end_time: 0.3,
             cell_crossings: 3.0,
@@ -250,7 +252,7 @@ pub fn sludge_scene(c: f64, model: CouplingModel, controls: SludgeControls) -> R
         fluid.cell_size = h;
     }
     if let Some(dt) = controls.dem_dt {
-        s.time.dem_dt = TimeStep::Fixed(dt);
+        s.time.dem_dt = dt;
     }
     s.time.end = controls.end_time(c)?;
     if let Coupling::Unresolved {
