@@ -59,6 +59,10 @@ pub trait ParticlePhase {
     fn velocities(&self) -> &[[f64; 3]];
     /// Particle masses [kg].
     fn masses(&self) -> &[f64];
+    /// Which particles are held fixed (they take no force). `None` (the default): none.
+    fn fixed(&self) -> Option<&[bool]> {
+        None
+    }
     /// The force added at every DEM step (held by the coupling over its interval) [N].
     fn external_force_mut(&mut self) -> &mut [[f64; 3]];
     /// The DEM time step [s].
@@ -456,6 +460,7 @@ impl UnresolvedCoupling {
         let explicit = self.settings.drag_exchange == DragExchange::Explicit;
         let alpha: &[f64] = fluid.void_fraction_mut();
         let masses = dem.masses();
+        let fixed = dem.fixed();
         // (rate, particle, particle response time, fluid response time)
         let mut worst = (0.0, usize::MAX, f64::INFINITY, f64::INFINITY);
         for p in 0..n {
@@ -463,7 +468,13 @@ impl UnresolvedCoupling {
             if beta <= 0.0 || masses[p] <= 0.0 {
                 continue;
             }
-            let particle_time = masses[p] / beta; // tau_p = m_p / beta
+            let held = fixed.is_some_and(|f| f[p]);
+            // tau_p = m_p / beta (a fixed particle does not respond)
+            let particle_time = if held {
+                f64::INFINITY
+            } else {
+                masses[p] / beta
+            };
             let mut fluid_time = f64::INFINITY;
             if explicit {
                 let (mut k, mut a) = (0.0, 0.0);
@@ -766,7 +777,9 @@ mod tests {
                 r: vec![2.5e-4],
                 m: vec![1e-7],
                 f: vec![[0.0; 3]],
-                dt: 1e-6,
+                // (the labelled velocities, up to 63 m/s, give a response time of ~4e-5 s:
+                // a CFD step of 100 x 1e-9 s stays within it)
+                dt: 1e-9,
             };
             let mut c = UnresolvedCoupling::new(CouplingSettings {
                 velocity_sampling: sampling,

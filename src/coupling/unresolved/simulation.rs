@@ -62,6 +62,9 @@ impl ParticlePhase for DemSystem {
     fn masses(&self) -> &[f64] {
         &self.particles().mass
     }
+    fn fixed(&self) -> Option<&[bool]> {
+        Some(&self.particles().fixed)
+    }
     fn external_force_mut(&mut self) -> &mut [[f64; 3]] {
         &mut self.particles_mut().external_force
     }
