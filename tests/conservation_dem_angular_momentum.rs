@@ -11,6 +11,8 @@
 //! each half kick adds dt/2 sum (x x F + tau) = 0 at fixed x, and the drift leaves
 //! x x m v unchanged (Hairer, Lubich & Wanner 2003, section IV.1).
 
+#![allow(clippy::needless_range_loop)] // particle and axis loops index several arrays
+
 use proppant::dem::{
     Boundary, DampingVelocity, DemParameters, DemSystem, Domain, Interaction, Material,
     MaterialTable, ParticleInit, RollingResistance, TimeStep,
@@ -184,8 +186,8 @@ fn run(case: &Case) -> (f64, f64, f64, usize, u64) {
 /// Round-off bar on |L(t) - L(0)| against the sum of the magnitudes of L's terms: measured
 /// at most 1.4e-13 over 48 cases of 3 000 - 30 000 steps (round-off accumulated step by
 /// step), so 1e-11 is round-off with a margin of 70; an arm of r instead of r - delta/2
-/// would leave delta n x F_t per contact, about delta/R (~1e-2 here) times the spin
-/// exchanged (3-8e-2 of the scale), i.e. ~1e-4 (an estimate, not a measurement).
+/// leaves delta n x F_t per contact: measured 3.6e-5 (arms set to r in pair_forces.rs, the
+/// case shrunk by proptest to head-on impacts without spin).
 const L_BAR: f64 = 1e-11;
 /// Round-off bar on the linear momentum against sum m |v| (measured at most 8e-16).
 const P_BAR: f64 = 1e-13;

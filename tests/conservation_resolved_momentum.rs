@@ -23,6 +23,8 @@
 //! The density ratio is 2.5 (the explicit internal-fluid scheme is stable above about 1.2,
 //! src/coupling/resolved/free.rs).
 
+#![allow(clippy::needless_range_loop)] // particle and axis loops index several arrays
+
 use proppant::scene::{build, Scene};
 use proptest::prelude::*;
 use std::f64::consts::PI;

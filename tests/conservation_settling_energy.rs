@@ -52,6 +52,8 @@
 //! spike, whose work sampling between steps cannot integrate (measured: |W_p| ~ 180 W_g,
 //! D_v 0.057 W_g against 0.0019 with the smoothed scheme).
 
+#![allow(clippy::needless_range_loop)] // particle and axis loops index several arrays
+
 use proppant::scene::{build, Scene};
 use proppant::simulation::Simulation;
 use std::f64::consts::PI;
@@ -134,12 +136,12 @@ fn fluid_terms(sim: &Simulation) -> (f64, f64, f64) {
     let h3 = h * h * h;
     let free = f.face_masks().free();
     let (mut kinetic, mut lap_power) = (0.0, 0.0);
-    for d in 0..3 {
+    for (d, free) in free.iter().enumerate() {
         let field = &f.velocity()[d];
         let alpha = f.alpha_face(d);
         let data = field.data();
         for c in field.interior_indices() {
-            if !free[d][c] {
+            if !free[c] {
                 continue; // wall faces (u = 0 on the walls of this closed box)
             }
             let l = field.logical(c);

@@ -19,6 +19,8 @@
 //! fluid's loss, to round-off (`CoupledSimulation::total_momentum`, fluid plus particles at
 //! the half step plus the impulse in flight).
 
+#![allow(clippy::needless_range_loop)] // particle and axis loops index several arrays
+
 use proppant::coupling::resolved::{ForcingScheme, IbCoupling, ParticleView, RigidMotion};
 use proppant::fluid::{Boundaries, FluidSolver, Grid};
 use proppant::scene::{build, Scene};
@@ -181,8 +183,9 @@ fn resolved_exchange(
 }
 
 /// Bar on the torque (and force) balance relative to |L| + |internal term|: measured at
-/// most 1.3e-15 over the cases (every forcing); a moment arm off by a face offset (h/2)
-/// or a wrong sign of one axis of `r x dJ` gives O(h / r) = 0.25 or O(1).
+/// most 1.9e-15 over the cases (every forcing); halving the internal-fluid term of the
+/// torque (src/coupling/resolved/forces.rs) gave 0.40, and a moment arm off by a face
+/// offset (h/2) or a wrong sign of one axis of `r x dJ` would give O(h / r) = 0.25 or O(1).
 const EXCHANGE_BAR: f64 = 1e-12;
 
 proptest! {
