@@ -2,12 +2,17 @@
 //! its bit pattern (`f64::to_bits`), so a restart continues bit-identically (JSON
 //! text would need a correctly rounding parser and cannot hold inf or NaN).
 //!
-//! Layout: the magic `PROPPANT-CHECKPOINT`, a format version (u32), then the fields
-//! in the order the writer emits them, each length-prefixed where variable, and last the
-//! CRC-32 (IEEE) of everything before it, so a damaged or truncated file is refused before
-//! any field is read. Integers and floats are little-endian. Files are written to a
-//! temporary file, flushed to disk and renamed into place ([`write_file`]), so a run killed
-//! while writing leaves the previous checkpoint intact.
+//! Layout (version 6): a header of the magic `PROPPANT-CHECKPOINT`, the format version
+//! (u32), the payload length in bytes (u64) and the CRC-32 (IEEE) of those three; then the
+//! payload, the fields in the order the writer emits them, each length-prefixed where
+//! variable; last the CRC-32 of everything before it. Integers and floats are
+//! little-endian. [`open`] checks all of it before any field is read, so a damaged file is
+//! refused with what is wrong (wrong magic, another version, truncated at byte N of M,
+//! checksum mismatch) and the file's name, never a panic. Files are written to a temporary
+//! file beside the target, flushed to disk and renamed into place ([`write_file`]), so a
+//! run killed while writing leaves the previous checkpoint intact.
+//!
+//! Versions: 6 added the payload length and header checksum (5 and older are refused).
 
 use crate::{Error, Result};
 use std::path::Path;
@@ -15,7 +20,7 @@ use std::path::Path;
 /// Written at the start of every checkpoint file.
 pub const MAGIC: &[u8] = b"PROPPANT-CHECKPOINT";
 /// Bumped whenever the layout changes; older files are refused by name.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// Appends values to a byte buffer.
 #[derive(Debug, Default)]
@@ -72,7 +77,10 @@ impl<'a> Decoder<'a> {
     }
     fn take(&mut self, n: usize) -> Result<&'a [u8]> {
         if self.bytes.len() - self.at < n {
-            return Err(self.error("truncated file"));
+            return Err(self.error(&format!(
+                "the state ends inside a field ({n} bytes wanted, {} left): its fields do not match this build's",
+                self.bytes.len() - self.at
+            )));
         }
         let s = &self.bytes[self.at..self.at + n];
         self.at += n;
@@ -210,75 +218,172 @@ impl<A: Codec, B: Codec> Codec for (A, B) {
     }
 }
 
-/// Start a checkpoint buffer: magic and version.
+/// Bytes of the header: magic, version (u32), payload length (u64), header CRC-32 (u32).
+pub const HEADER_BYTES: usize = MAGIC.len() + 4 + 8 + 4;
+/// Bytes of the trailing checksum.
+const CHECKSUM_BYTES: usize = 4;
+
+/// Start a checkpoint buffer: the header (its length and checksum filled in by [`finish`]).
 pub fn begin() -> Encoder {
     let mut e = Encoder::new();
     e.raw(MAGIC);
     e.put(&VERSION);
+    e.put(&0u64); // payload length, set by finish
+    e.put(&0u32); // header CRC-32, set by finish
     e
 }
 
-/// The checkpoint bytes of a finished encoder: its bytes and their CRC-32.
+/// The checkpoint bytes of an encoder started by [`begin`]: the payload length and the
+/// header's CRC-32 filled in, and the CRC-32 (IEEE) of everything before it appended.
 pub fn finish(e: Encoder) -> Vec<u8> {
     let mut bytes = e.bytes;
+    if bytes.len() < HEADER_BYTES {
+        // not started by begin(): give it a header so the result is still a valid file
+        let mut whole = begin().bytes;
+        whole.extend_from_slice(&bytes);
+        bytes = whole;
+    }
+    let payload = (bytes.len() - HEADER_BYTES) as u64;
+    let at = MAGIC.len() + 4;
+    bytes[at..at + 8].copy_from_slice(&payload.to_le_bytes());
+    let header_crc = crc32fast::hash(&bytes[..at + 8]);
+    bytes[at + 8..HEADER_BYTES].copy_from_slice(&header_crc.to_le_bytes());
     let checksum = crc32fast::hash(&bytes);
     bytes.extend_from_slice(&checksum.to_le_bytes());
     bytes
 }
 
-/// Bytes of the trailing checksum.
-const CHECKSUM_BYTES: usize = 4;
-
-/// Check magic and version; returns a decoder positioned after them.
+/// Check the file before any field is read: magic, version, header checksum, length
+/// (a truncated file is named as such, with its size and the size it should have), and
+/// the checksum of the whole. Returns a decoder positioned at the first field.
 pub fn open<'a>(bytes: &'a [u8], source: &str) -> Result<Decoder<'a>> {
-    let mut d = Decoder::new(bytes, source);
-    if d.take(MAGIC.len()).ok() != Some(MAGIC) {
-        return Err(d.error("not a proppant checkpoint (wrong magic bytes)"));
+    let refuse = |detail: String| Error::Io {
+        path: source.to_string(),
+        detail: format!("checkpoint refused: {detail}"),
+    };
+    let n = bytes.len();
+    let magic = &bytes[..n.min(MAGIC.len())];
+    if magic != &MAGIC[..magic.len()] {
+        return Err(refuse(format!(
+            "not a proppant checkpoint (wrong magic bytes: the file starts with {:?}, a checkpoint with {:?})",
+            String::from_utf8_lossy(magic),
+            String::from_utf8_lossy(MAGIC)
+        )));
     }
-    let version: u32 = d.get()?;
+    if n < MAGIC.len() + 4 {
+        return Err(refuse(format!(
+            "truncated at byte {n}: the file ends inside its header ({HEADER_BYTES} bytes)"
+        )));
+    }
+    let version = u32::from_le_bytes(array(&bytes[MAGIC.len()..]));
     if version != VERSION {
-        return Err(Error::Io {
-            path: source.to_string(),
-            detail: format!(
-                "checkpoint format version {version}; this build reads version {VERSION}"
-            ),
-        });
+        let whose = if version < VERSION {
+            "an older"
+        } else {
+            "a newer"
+        };
+        return Err(refuse(format!(
+            "format version {version}, written by {whose} proppant; this build reads only version {VERSION} \
+             (checkpoints are not converted: restart the run from its scene, or finish it with the build that wrote it)"
+        )));
     }
-    let header = d.at;
-    if bytes.len() < header + CHECKSUM_BYTES {
-        return Err(d.error("truncated file (no checksum)"));
+    if n < HEADER_BYTES {
+        return Err(refuse(format!(
+            "truncated at byte {n}: the file ends inside its header ({HEADER_BYTES} bytes)"
+        )));
     }
-    let (body, tail) = bytes.split_at(bytes.len() - CHECKSUM_BYTES);
-    let stored = u32::from_le_bytes([tail[0], tail[1], tail[2], tail[3]]);
-    if crc32fast::hash(body) != stored {
-        return Err(Error::Io {
-            path: source.to_string(),
-            detail: "checkpoint: checksum mismatch: the file is damaged or truncated".into(),
-        });
+    let at = MAGIC.len() + 4;
+    let header_crc = u32::from_le_bytes(array(&bytes[at + 8..]));
+    if crc32fast::hash(&bytes[..at + 8]) != header_crc {
+        return Err(refuse(format!(
+            "checksum mismatch in the header (CRC-32 of bytes 0..{}): the file is damaged",
+            at + 8
+        )));
+    }
+    let payload = u64::from_le_bytes(array(&bytes[at..]));
+    let expected = (HEADER_BYTES as u64)
+        .saturating_add(payload)
+        .saturating_add(CHECKSUM_BYTES as u64);
+    if (n as u64) < expected {
+        return Err(refuse(format!(
+            "truncated at byte {n} of {expected} (the header gives {payload} bytes of state and a 4-byte checksum)"
+        )));
+    }
+    if (n as u64) > expected {
+        return Err(refuse(format!(
+            "{} bytes after the end of the checkpoint (the file has {n} bytes, the header gives {expected})",
+            n as u64 - expected
+        )));
+    }
+    let (body, tail) = bytes.split_at(n - CHECKSUM_BYTES);
+    let stored = u32::from_le_bytes(array(tail));
+    let computed = crc32fast::hash(body);
+    if computed != stored {
+        return Err(refuse(format!(
+            "checksum mismatch (CRC-32 stored {stored:#010x}, computed {computed:#010x} over bytes 0..{}): the file is damaged",
+            n - CHECKSUM_BYTES
+        )));
     }
     let mut d = Decoder::new(body, source);
-    d.at = header;
+    d.at = HEADER_BYTES;
     Ok(d)
 }
 
-/// Write a buffer to `path` atomically (temporary file, then rename).
+/// The first `N` bytes of `b` (callers check the length).
+fn array<const N: usize>(b: &[u8]) -> [u8; N] {
+    let mut a = [0u8; N];
+    a.copy_from_slice(&b[..N]);
+    a
+}
+
+/// Write a checkpoint to `path` atomically: the bytes go to `<path>.tmp` in the same
+/// directory, which is flushed to disk (fsync) and renamed over `path`, and the directory
+/// is flushed so the rename itself is on disk. A reader (or a run killed at any instant)
+/// sees the previous file or the new one, never part of one; a killed writer may leave
+/// the `.tmp` file, which the next write of the same checkpoint replaces.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io = |e: std::io::Error| Error::Io {
-        path: path.display().to_string(),
-        detail: e.to_string(),
+    let io = |at: &Path| {
+        let at = at.display().to_string();
+        move |e: std::io::Error| Error::Io {
+            path: at,
+            detail: e.to_string(),
+        }
     };
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(io)?;
-    }
-    let tmp = path.with_extension("tmp");
-    {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
+    tmp_name.push(".tmp");
+    let tmp = dir.join(tmp_name);
+    let written = (|| {
         use std::io::Write as _;
-        let mut file = std::fs::File::create(&tmp).map_err(io)?;
-        file.write_all(bytes).map_err(io)?;
+        let mut file = std::fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
         // on disk before the rename makes it the checkpoint
-        file.sync_all().map_err(io)?;
+        file.sync_all()
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(&tmp)(e));
     }
-    std::fs::rename(&tmp, path).map_err(io)
+    std::fs::rename(&tmp, path).map_err(io(path))?;
+    sync_dir(&dir).map_err(io(&dir))
+}
+
+/// Flush a directory's entries (the rename) to disk; a no-op where directories cannot be
+/// opened as files.
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        std::fs::File::open(dir)?.sync_all()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        Ok(())
+    }
 }
 
 /// Read a whole checkpoint file.
@@ -340,6 +445,29 @@ mod tests {
             flipped[at] ^= 1;
             let message = open(&flipped, "t.bin").unwrap_err().to_string();
             assert!(message.contains("checksum"), "byte {at}: {message}");
+        }
+        // truncation is named with the size the file should have
+        let cut = bytes.len() - 3;
+        let message = open(&bytes[..cut], "t.bin").unwrap_err().to_string();
+        assert!(
+            message.contains("t.bin")
+                && message.contains(&format!("truncated at byte {cut} of {}", bytes.len())),
+            "{message}"
+        );
+        let mut longer = bytes.clone();
+        longer.push(0);
+        let message = open(&longer, "t.bin").unwrap_err().to_string();
+        assert!(message.contains("1 bytes after the end"), "{message}");
+        // an older (or newer) format version is refused by name, whatever follows
+        for version in [1u32, VERSION - 1, VERSION + 1] {
+            let mut other = bytes.clone();
+            other[MAGIC.len()..MAGIC.len() + 4].copy_from_slice(&version.to_le_bytes());
+            let message = open(&other, "t.bin").unwrap_err().to_string();
+            assert!(
+                message.contains(&format!("format version {version}"))
+                    && message.contains(&format!("reads only version {VERSION}")),
+                "{message}"
+            );
         }
         // a huge length prefix must not allocate
         let mut e = begin();
