@@ -57,13 +57,24 @@ impl TimeSeries {
             }
             Err(_) => Vec::new(),
         };
-        let mut series = Self::create(path, header)?;
+        // the kept rows go to a temporary file renamed over `path`, so a run killed while
+        // resuming leaves the old series whole (the writer keeps the renamed file open)
+        let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
+        tmp_name.push(".tmp");
+        let tmp = path.with_file_name(tmp_name);
+        let mut series = Self::create(&tmp, header)?;
         for row in kept {
             series.writer.write_record(&row).map_err(|e| Error::Io {
                 path: series.path.clone(),
                 detail: e.to_string(),
             })?;
         }
+        series.flush()?;
+        std::fs::rename(&tmp, path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            detail: e.to_string(),
+        })?;
+        series.path = path.display().to_string();
         Ok(series)
     }
 
