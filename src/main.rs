@@ -46,7 +46,7 @@ enum Command {
     /// (--slurm); `proppant sweep collect DIR` gathers DIR/cases.csv.
     Sweep(proppant::sweep::cli::SweepArgs),
     /// Run the verification-and-validation suite and write the report (`proppant vv --help`
-    /// for its options: --tier, --only, --out, --list).
+    /// for its options: --tier, --only, --out, --list, --regate, --resume).
     #[command(disable_help_flag = true)]
     Vv {
         /// The arguments of `proppant-vv`.

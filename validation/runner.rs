@@ -150,6 +150,61 @@ pub fn run_benchmark(bench: &dyn Benchmark, tier: Tier) -> BenchmarkResult {
     result
 }
 
+/// Whether `stored` (a result of `bench` read from the output directory) can stand in for
+/// running `bench` again at `tier` with the code of `commit` (`vv --resume`): the same
+/// benchmark and tier, the same commit as [`git_commit`] gives now (a `-dirty` commit
+/// matches only a `-dirty` one of the same HEAD: uncommitted edits themselves are not
+/// compared), and the same resolutions as the benchmark has today. `Err` says why not.
+/// Results from outside a git checkout (`unknown`) are never reused.
+pub fn resumable(
+    stored: &BenchmarkResult,
+    bench: &dyn Benchmark,
+    tier: Tier,
+    commit: &str,
+) -> Result<(), String> {
+    if stored.name != bench.name() {
+        return Err(format!(
+            "the stored result is of benchmark {}, not {}",
+            stored.name,
+            bench.name()
+        ));
+    }
+    if stored.tier != tier {
+        return Err(format!(
+            "the stored result is of tier {}, this run is {}",
+            stored.tier.as_str(),
+            tier.as_str()
+        ));
+    }
+    if commit == "unknown" || commit.is_empty() {
+        return Err("the commit of this build is unknown (not a git checkout)".into());
+    }
+    if stored.commit != commit {
+        let theirs = if stored.commit.is_empty() {
+            "not recorded"
+        } else {
+            &stored.commit
+        };
+        return Err(format!(
+            "the stored result is of commit {theirs}, this build is {commit}"
+        ));
+    }
+    let labels = |r: &[(String, f64, f64)]| r.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+    let today: Vec<String> = bench
+        .resolutions(tier)
+        .into_iter()
+        .map(|r| r.label)
+        .collect();
+    if labels(&stored.resolutions) != today {
+        return Err(format!(
+            "the stored resolutions {:?} differ from the benchmark's {:?}",
+            labels(&stored.resolutions),
+            today
+        ));
+    }
+    Ok(())
+}
+
 /// File-name-safe version of a label (`x/d=3.33` -> `x_d_3.33`).
 pub fn sanitize(label: &str) -> String {
     label
@@ -190,5 +245,53 @@ pub fn git_commit() -> String {
     match changed {
         Some(c) if !c.is_empty() => format!("{head}-dirty"),
         _ => head,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{benchmarks, Resolution};
+
+    fn stored(tier: Tier, commit: &str) -> (Box<dyn Benchmark>, BenchmarkResult) {
+        let bench = benchmarks::by_name("fractal-profile").expect("registered");
+        let resolutions = bench
+            .resolutions(tier)
+            .into_iter()
+            .map(|Resolution { label, size }| (label, size, 1.0))
+            .collect();
+        let result = BenchmarkResult {
+            commit: commit.to_string(),
+            resolutions,
+            ..BenchmarkResult::empty(bench.name(), tier)
+        };
+        (bench, result)
+    }
+
+    #[test]
+    fn a_stored_result_is_reused_only_for_the_same_tier_commit_and_resolutions() {
+        let (bench, r) = stored(Tier::Quick, "abc1234");
+        assert_eq!(
+            resumable(&r, bench.as_ref(), Tier::Quick, "abc1234"),
+            Ok(())
+        );
+        let why = resumable(&r, bench.as_ref(), Tier::Full, "abc1234").unwrap_err();
+        assert!(why.contains("tier quick"), "{why}");
+        let why = resumable(&r, bench.as_ref(), Tier::Quick, "abc1235").unwrap_err();
+        assert!(why.contains("commit abc1234"), "{why}");
+        let why = resumable(&r, bench.as_ref(), Tier::Quick, "abc1234-dirty").unwrap_err();
+        assert!(why.contains("commit abc1234,"), "{why}");
+        let (bench, r) = stored(Tier::Quick, "unknown");
+        assert!(resumable(&r, bench.as_ref(), Tier::Quick, "unknown").is_err());
+        let (bench, mut r) = stored(Tier::Quick, "");
+        assert!(resumable(&r, bench.as_ref(), Tier::Quick, "abc1234")
+            .unwrap_err()
+            .contains("not recorded"));
+        r.commit = "abc1234".into();
+        r.resolutions.pop();
+        let why = resumable(&r, bench.as_ref(), Tier::Quick, "abc1234").unwrap_err();
+        assert!(why.contains("resolutions"), "{why}");
+        r.name = "dem-contact".into();
+        assert!(resumable(&r, bench.as_ref(), Tier::Quick, "abc1234").is_err());
     }
 }

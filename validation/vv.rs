@@ -30,6 +30,12 @@ struct Cli {
     /// the output directory and rewrite its report; exit 0 iff the gate passes.
     #[arg(long)]
     regate: bool,
+    /// Continue a run that was killed: a selected benchmark whose result is stored in the
+    /// output directory for this tier, this commit (`git rev-parse --short HEAD`, `-dirty`
+    /// included: uncommitted edits are not compared) and its current resolutions is loaded
+    /// and gated, not rerun; the others run. The report is written from all of them.
+    #[arg(long, conflicts_with = "regate")]
+    resume: bool,
 }
 
 fn main() -> ExitCode {
@@ -75,25 +81,58 @@ fn main() -> ExitCode {
     if cli.regate {
         return regate(&stored, &out, tier, &selected);
     }
+    // with --resume: the selected benchmarks whose stored result stands in for a run
+    let commit = runner::git_commit();
+    let mut loaded = Vec::new();
+    if cli.resume {
+        for bench in all.iter().filter(|b| selected(b.name())) {
+            let Some(r) = stored.iter().find(|r| r.name == bench.name()) else {
+                eprintln!(
+                    "[{}] no stored result in {}: runs",
+                    bench.name(),
+                    out.join("results").display()
+                );
+                continue;
+            };
+            match runner::resumable(r, bench.as_ref(), tier, &commit) {
+                Ok(()) => loaded.push(r),
+                Err(why) => eprintln!("[{}] not resumed ({why}): runs again", bench.name()),
+            }
+        }
+        if commit.ends_with("-dirty") && !loaded.is_empty() {
+            eprintln!(
+                "[vv] warning: the working tree has uncommitted changes ({commit}); stored results of the same HEAD are reused without comparing those changes"
+            );
+        }
+    }
+    let to_run = |name: &str| selected(name) && !loaded.iter().any(|r| r.name == name);
     // the expected time: what the same benchmarks took in the last run stored in `out`
     let earlier: Vec<_> = stored
         .iter()
-        .filter(|r| r.tier == tier && selected(&r.name))
+        .filter(|r| r.tier == tier && to_run(&r.name))
         .collect();
     let expected: f64 = earlier
         .iter()
         .flat_map(|r| r.resolutions.iter().map(|x| x.2))
         .sum();
-    let count = all.iter().filter(|b| selected(b.name())).count();
+    let count = all.iter().filter(|b| to_run(b.name())).count();
+    let resumed = if loaded.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " ({} loaded from the stored results, not rerun)",
+            loaded.len()
+        )
+    };
     if earlier.is_empty() {
         eprintln!(
-            "[vv] tier {}: {count} benchmark(s); no earlier run in {}, so no expected time",
+            "[vv] tier {}: {count} benchmark(s) to run{resumed}; no earlier run in {}, so no expected time",
             tier.as_str(),
             out.display()
         );
     } else {
         eprintln!(
-            "[vv] tier {}: {count} benchmark(s); expected about {:.1} min ({} of them took {:.0} s in the last run stored in {})",
+            "[vv] tier {}: {count} benchmark(s) to run{resumed}; expected about {:.1} min ({} of them took {:.0} s in the last run stored in {})",
             tier.as_str(),
             expected / 60.0,
             earlier.len(),
@@ -102,7 +141,26 @@ fn main() -> ExitCode {
         );
     }
     let mut all_passed = true;
-    for bench in all.iter().filter(|b| selected(b.name())) {
+    for result in &loaded {
+        let verdict = gate::check(result, gate::KNOWN_FAILURES);
+        eprintln!(
+            "[{}] resumed: loaded {} (tier {}, commit {}, {} rows, {:.0} s when it ran), not rerun; gate {}",
+            result.name,
+            out.join("results")
+                .join(format!("{}.json", result.name))
+                .display(),
+            result.tier.as_str(),
+            result.commit,
+            result.rows.len(),
+            result.resolutions.iter().map(|x| x.2).sum::<f64>(),
+            if verdict.is_ok() { "passed" } else { "FAILED" }
+        );
+        if let Err(violations) = &verdict {
+            eprintln!("{violations}");
+        }
+        all_passed &= verdict.is_ok();
+    }
+    for bench in all.iter().filter(|b| to_run(b.name())) {
         let result = runner::run_benchmark(bench.as_ref(), tier);
         let failed = report::failed_rows(&result).len();
         let verdict = gate::check(&result, gate::KNOWN_FAILURES);
@@ -118,6 +176,14 @@ fn main() -> ExitCode {
         }
         all_passed &= verdict.is_ok();
         if let Err(e) = report::record_and_rebuild(&result, &out) {
+            eprintln!("error: writing the report: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    // the report of every stored result (written after each run above; again here when
+    // everything was loaded)
+    if count == 0 {
+        if let Err(e) = report::rebuild(&out) {
             eprintln!("error: writing the report: {e}");
             return ExitCode::from(1);
         }
