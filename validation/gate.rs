@@ -76,6 +76,21 @@ const TERMINAL_FULL_STEP_REASON: &str = "at the seed's steps (DEM 2e-7 s x 100 =
      1.05 %): the single-particle result is not converged in the CFD step at the quick tier's step; why the self-induced \
      velocity grows as the step falls is the benchmark README's open question (measured once, full tier of c72897f)";
 
+/// Why the sludge line misses its bars in the seed's box (full tier).
+const SLUDGE_FULL_REASON: &str = "the seed's box (8.3 x 8.3 x 23.3 mm) at C = 10-30 %, the guard's auto DEM step x 10 \
+     (full tier of e5b4f95): the line settles 13.0 % (Model A) and 16.8 % (Model B) slow at C = 10 % and 16.3 % slow at \
+     C = 30 % (Model B), Model B's mean over C = 10-30 % is 12.2 % against its 10 % bar (Model A's mean passes), and no \
+     case passes the steady-settling test: the rate over the second half of the fit window differs from the first \
+     half's by 5.7-72 % (bar 3 %), most at C = 10 %, where the line speeds up from 0.020 to 0.031 m/s (Richardson-Zaki: \
+     0.028). The fit window or the box (the bottom destroys grains) does not yet isolate steady hindered settling: \
+     the benchmark README's open question";
+
+/// Why the densest Zick & Homsy array misses its bar (full tier).
+const IB_ARRAY_DENSE_REASON: &str = "c = 0.343: neighbouring spheres are 0.15 d apart face to face (1.2-1.8 cells at 8-12 \
+     cells per diameter), and the diffuse interfaces of the two surfaces overlap in the gap: K is 18.4 / 11.5 / 6.3 % \
+     high with the default quadratic forcing and 24.9 / 20.6 / 11.5 % with the linear at 8 / 10 / 12 cells per \
+     diameter (bar 3 %), falling with refinement (full tier of e5b4f95)";
+
 /// The known failures of both tiers (each entry names its tiers).
 pub const KNOWN_FAILURES: &[KnownFailure] = &[
     // fluid-verification (helper h1): the Re 1000 cavity at 64^2.
@@ -593,7 +608,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  error is 13.4 %",
     },
     KnownFailure {
-        tiers: QUICK,
+        tiers: BOTH,
         benchmark: "ib-drag-verification",
         case: "array c=0.216 linear",
         resolution: "x/d=0.1",
@@ -605,7 +620,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  cuts the grid (issue 7). The default quadratic forcing passes (-1.8 %)",
     },
     KnownFailure {
-        tiers: QUICK,
+        tiers: BOTH,
         benchmark: "ib-drag-verification",
         case: "array c=0.125 linear",
         resolution: "x/d=0.125",
@@ -618,7 +633,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  the README). The default quadratic forcing passes (+0.7 %)",
     },
     KnownFailure {
-        tiers: QUICK,
+        tiers: BOTH,
         benchmark: "ib-drag-verification",
         case: "array c=0.216 linear",
         resolution: "x/d=0.125",
@@ -630,7 +645,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
                  quadratic forcing passes (+0.2 %)",
     },
     KnownFailure {
-        tiers: QUICK,
+        tiers: BOTH,
         benchmark: "ib-drag-verification",
         case: "array c=0.125 linear",
         resolution: "x/d=0.0833",
@@ -1014,6 +1029,168 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         measured_error: 1.324,
         ceiling: 1.456,
         reason: TERMINAL_FULL_STEP_REASON,
+    },
+    // sludge-line, full tier
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-a-C=10",
+        resolution: "x/d=3.33",
+        metric: "settling-rate",
+        measured_error: 12.962,
+        ceiling: 14.258,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-a-C=10",
+        resolution: "x/d=3.33",
+        metric: "settling-rate second half vs first half",
+        measured_error: 55.494,
+        ceiling: 61.043,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-a-C=20",
+        resolution: "x/d=3.33",
+        metric: "settling-rate second half vs first half",
+        measured_error: 12.128,
+        ceiling: 13.34,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-a-C=30",
+        resolution: "x/d=3.33",
+        metric: "settling-rate second half vs first half",
+        measured_error: 5.655,
+        ceiling: 6.22,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-b-C=10",
+        resolution: "x/d=3.33",
+        metric: "settling-rate",
+        measured_error: 16.754,
+        ceiling: 18.429,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-b-C=10",
+        resolution: "x/d=3.33",
+        metric: "settling-rate second half vs first half",
+        measured_error: 72.134,
+        ceiling: 79.347,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-b-C=20",
+        resolution: "x/d=3.33",
+        metric: "settling-rate second half vs first half",
+        measured_error: 5.857,
+        ceiling: 6.442,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-b-C=30",
+        resolution: "x/d=3.33",
+        metric: "settling-rate",
+        measured_error: 16.339,
+        ceiling: 17.972,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-b-C=30",
+        resolution: "x/d=3.33",
+        metric: "settling-rate second half vs first half",
+        measured_error: 9.104,
+        ceiling: 10.014,
+        reason: SLUDGE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "sludge-line",
+        case: "model-b-mean-C=10-30",
+        resolution: "x/d=3.33",
+        metric: "mean-error-pct-abs",
+        measured_error: 12.234,
+        ceiling: 13.457,
+        reason: SLUDGE_FULL_REASON,
+    },
+    // ib-drag-verification, full tier
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.343",
+        resolution: "x/d=0.125",
+        metric: "K",
+        measured_error: 18.396,
+        ceiling: 20.235,
+        reason: IB_ARRAY_DENSE_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.343 linear",
+        resolution: "x/d=0.125",
+        metric: "K",
+        measured_error: 24.939,
+        ceiling: 27.432,
+        reason: IB_ARRAY_DENSE_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.343",
+        resolution: "x/d=0.1",
+        metric: "K",
+        measured_error: 11.534,
+        ceiling: 12.687,
+        reason: IB_ARRAY_DENSE_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.343 linear",
+        resolution: "x/d=0.1",
+        metric: "K",
+        measured_error: 20.644,
+        ceiling: 22.708,
+        reason: IB_ARRAY_DENSE_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.343",
+        resolution: "x/d=0.0833",
+        metric: "K",
+        measured_error: 6.266,
+        ceiling: 6.892,
+        reason: IB_ARRAY_DENSE_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "ib-drag-verification",
+        case: "array c=0.343 linear",
+        resolution: "x/d=0.0833",
+        metric: "K",
+        measured_error: 11.481,
+        ceiling: 12.629,
+        reason: IB_ARRAY_DENSE_REASON,
     },
 ];
 
