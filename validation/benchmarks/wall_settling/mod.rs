@@ -18,9 +18,7 @@ use crate::{
     Benchmark, Figure, Measurement, Progress, Reference, Resolution, Row, RunOutput, Series,
     SeriesStyle, Tier,
 };
-use proppant::correlations::{
-    faxen_midplane_factor, novotny_wall_factor, terminal_velocity, SettlingSphere, SingleSphereDrag,
-};
+use proppant::correlations::faxen_midplane_factor;
 use proppant::coupling::resolved::ForcingScheme;
 use proppant::scene::schema::{Coupling, FluidBoundary};
 use proppant::{Error, Result};
@@ -31,8 +29,6 @@ const DIAMETER: f64 = 5.0e-4;
 const FOLDER: &str = "wall_settling";
 /// Bar (per cent) of the Stokes rows for realised d/a <= 0.4 (issue 7).
 const TOLERANCE_PCT: f64 = 3.0;
-/// The full tier runs the free Re_p ~ 7 sphere at this resolution only.
-const RE7_CELLS_PER_DIAMETER: f64 = 8.0;
 /// Bar (per cent) for 0.4 < d/a <= 0.5: the 3 % of issue 7 plus the ~3 % by which Faxen's
 /// series departs from an independent FEM Stokes solution at d/a = 0.5
 /// (`reference-data/faxen_midplane_series_computed.csv`, header).
@@ -394,28 +390,10 @@ impl Benchmark for WallSettling {
                 run.last_change,
             ));
         }
-        // The free sphere at Re_p ~ 7 (a diagnostic): at 8 cells per diameter only in the full
-        // tier (d/a = 0.1 is a 0.6 million-cell box at 8 cells per diameter, 1.2 million at 10).
-        if tier == Tier::Full && (cells - RE7_CELLS_PER_DIAMETER).abs() < 1e-9 {
-            let sphere = SettlingSphere::new(DIAMETER, 2600.0, 1000.0, 0.003);
-            let v_t = terminal_velocity(&sphere, SingleSphereDrag::CliftGraceWeber)?;
-            for r in [0.1, 0.3, 0.5, 0.7, 0.9] {
-                let case = format!("re7 d/a={r}");
-                progress.update(&case, 0.5);
-                let start = std::time::Instant::now();
-                let (v, re, steps) = re7_velocity(r, cells, 0.15)?;
-                let f_w = novotny_wall_factor(r, re)?;
-                out.measurements.push(
-                    Measurement::reported(&case, "diagnostic: vw/vt vs Novotny f_w", v / v_t, f_w)
-                        .with_wall_s(start.elapsed().as_secs_f64()),
-                );
-                out.notes.push(format!(
-                    "{case} {}: v_w = {v:.5} m/s (Re_p = {re:.2}), v_t(CGW) = {v_t:.5}, Novotny f_w = \
-                     {f_w:.4}, {steps} steps",
-                    res.label
-                ));
-            }
-        }
+        // The free sphere at Re_p ~ 7 (`re7_velocity`, a diagnostic against Novotny's f_w) is
+        // a row of neither tier: at 8 cells per diameter d/a = 0.1 alone took 1040 s in the
+        // full run of e5b4f95 (a 0.6 million-cell box, ~2000 steps), the five ratios ~30 min,
+        // a fifth of the full tier's budget for an ungated row (README, Cost).
         if tier == Tier::Quick {
             out.notes.push(QUICK_NOTE.to_string());
         }
