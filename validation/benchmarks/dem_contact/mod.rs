@@ -1,6 +1,7 @@
 //! `dem-contact`: single normal and oblique impacts of the DEM contact law against the
 //! requested restitution coefficient, the analytic Hertz contact time (seed eq 3.5) and
-//! LIGGGHTS 3.8 runs of the same impacts (reference-data/dem_single_impact_liggghts.csv).
+//! LIGGGHTS 3.8 runs of the same impacts (reference-data/dem_single_impact_liggghts.csv; for
+//! the half-step option, reference-data/dem_contact_liggghts_half_step_restitution_computed.csv).
 //!
 //! Set-up, references, bars and cost: `validation/benchmarks/dem_contact/README.md`.
 
@@ -161,7 +162,9 @@ pub fn single_impact(
     damping: DampingVelocity,
 ) -> Result<(ImpactResult, f64)> {
     let estimate = analytic_hertz_duration(partner, normal_speed.max(1e-6));
-    // start with a gap crossed in ~0.1 contact durations, so contact begins mid-step
+    // start with a gap crossed in ~0.1 contact durations; that is (k/10) steps at
+    // dt = T_contact/k (and 5 for pp at the automatic step, T/50), so there the contact starts
+    // on a step boundary in exact arithmetic and round-off picks the step (README, conditioning)
     let gap = 0.1 * estimate * normal_speed;
     let scene = impact_scene(
         partner,
@@ -305,6 +308,56 @@ pub fn liggghts_impacts() -> Result<Vec<LiggghtsImpact>> {
     Ok(rows)
 }
 
+/// One row of reference-data/dem_contact_liggghts_half_step_restitution_computed.csv: LIGGGHTS
+/// 3.8's realised restitution for one normal impact at one time step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiggghtsHalfStep {
+    pub partner: Partner,
+    pub restitution_requested: f64,
+    pub impact_speed: f64,
+    /// 0 = the automatic step of the library's guard; k = dt fixed at T_contact / k.
+    pub divisor: f64,
+    /// LIGGGHTS' first time step [s] (the automatic step changes as the guard re-evaluates it).
+    pub dt_first: f64,
+    pub restitution: f64,
+}
+
+/// The LIGGGHTS runs of validation/benchmarks/dem_contact/liggghts/half_step_restitution.py.
+pub fn liggghts_half_step_restitutions() -> Result<Vec<LiggghtsHalfStep>> {
+    const PATH: &str = "reference-data/dem_contact_liggghts_half_step_restitution_computed.csv";
+    let text = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../reference-data/dem_contact_liggghts_half_step_restitution_computed.csv"
+    ));
+    let mut rows = Vec::new();
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let bad = |k: usize| proppant::Error::Io {
+            path: PATH.into(),
+            detail: format!("bad field {k} in line {line}"),
+        };
+        let num = |k: usize| -> Result<f64> {
+            f.get(k)
+                .and_then(|v| v.trim().parse::<f64>().ok())
+                .ok_or_else(|| bad(k))
+        };
+        let partner = match f.first().map(|v| v.trim()) {
+            Some("wall") => Partner::Wall,
+            Some("pp") => Partner::Particle,
+            _ => return Err(bad(0)),
+        };
+        rows.push(LiggghtsHalfStep {
+            partner,
+            restitution_requested: num(1)?,
+            impact_speed: num(2)?,
+            divisor: num(4)?,
+            dt_first: num(5)?,
+            restitution: num(9)?,
+        });
+    }
+    Ok(rows)
+}
+
 /// Requested restitution coefficients of the issue (plus 0.5 for the LIGGGHTS durations and 1).
 pub const RESTITUTIONS: [f64; 7] = [0.051, 0.3, 0.5, 0.6, 0.9, 0.95, 1.0];
 /// Impact speeds [m/s].
@@ -318,9 +371,15 @@ pub const RESTITUTION_BAR_PCT: f64 = 0.1;
 pub const HERTZ_DURATION_BAR_PCT: f64 = 1.0;
 /// Bar on the comparisons with the LIGGGHTS 3.8 runs (durations, oblique rebound) [%].
 pub const LIGGGHTS_BAR_PCT: f64 = 0.5;
-/// The rows of LIGGGHTS' own half-step damping scheme (an option, not the default): the
-/// realised e against the requested e, shown beside the default scheme's, not gated.
-pub const HALF_STEP_METRIC: &str = "diagnostic: restitution-liggghts-half-step-scheme";
+/// The rows of the half-step damping option (`damping_velocity = "half-step"`, LIGGGHTS' own
+/// scheme, not the default): the realised e against LIGGGHTS 3.8's realised e for the same
+/// impact at the same time step.
+pub const HALF_STEP_METRIC: &str = "restitution-liggghts-half-step-vs-liggghts";
+/// Bar on the half-step rows against LIGGGHTS [%]: both codes integrate the same scheme from
+/// the same doubles, so only round-off separates them (measured at most 1.3e-15 relative,
+/// README); 1e-6 % = 1e-8 relative, far below every real difference seen (one force
+/// evaluated at v(n) instead of v(n-1/2) moves e by 4.0e-4 relative).
+pub const HALF_STEP_BAR_PCT: f64 = 1e-6;
 
 /// What one resolution of the benchmark runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -398,8 +457,8 @@ impl Benchmark for DemContact {
          at the automatic (default) time step and at T_contact/20 to T_contact/2000; contact duration for \
          e = 1 against the analytic Hertz time (eq 3.5) and for e = 0.051, 0.5, 0.95 against LIGGGHTS 3.8; \
          an oblique frictional impact (e 0.5, mu 0.6, normal and tangential speed 0.1 m/s) against \
-         LIGGGHTS 3.8. The default damping scheme (predicted velocity, windowed normal damping) is \
-         compared with LIGGGHTS' own half-step scheme in diagnostic (ungated) rows. Every other row is gated at every time step."
+         LIGGGHTS 3.8. The half-step damping option (LIGGGHTS' own scheme) is run on every normal impact \
+         and compared with LIGGGHTS 3.8 runs of the same impact at the same time step. Every row is gated at every time step."
     }
     fn references(&self) -> Vec<Reference> {
         vec![
@@ -414,6 +473,10 @@ impl Benchmark for DemContact {
             Reference::new(
                 "LIGGGHTS 3.8 single impacts",
                 "reference-data/dem_single_impact_liggghts.csv, MEASURED here with LIGGGHTS-PUBLIC 3.8.0 at dt = 1e-8 s by benches/peers/liggghts_single_impact.sh",
+            ),
+            Reference::new(
+                "LIGGGHTS 3.8 half-step restitution at the benchmark's time steps",
+                "reference-data/dem_contact_liggghts_half_step_restitution_computed.csv, COMPUTED with LIGGGHTS-PUBLIC 3.8.0 by validation/benchmarks/dem_contact/liggghts/half_step_restitution.py",
             ),
         ]
     }
@@ -445,6 +508,7 @@ impl Benchmark for DemContact {
         let mut out = RunOutput::default();
         let hertz = ContactModel::HertzMindlin;
         let liggghts = liggghts_impacts()?;
+        let half_step_refs = liggghts_half_step_restitutions()?;
         let dt = if plan.divisor.is_some() {
             Some(plan.dt)
         } else {
@@ -533,11 +597,26 @@ impl Benchmark for DemContact {
                     hertz,
                     DampingVelocity::HalfStep,
                 )?;
-                out.measurements.push(Measurement::reported(
+                let divisor = plan.divisor.unwrap_or(0.0);
+                let Some(lig) = half_step_refs.iter().find(|l| {
+                    l.partner == partner
+                        && l.restitution_requested == e
+                        && l.impact_speed == speed
+                        && l.divisor == divisor
+                }) else {
+                    return Err(proppant::Error::Io {
+                        path:
+                            "reference-data/dem_contact_liggghts_half_step_restitution_computed.csv"
+                                .into(),
+                        detail: format!("no row for {case} at divisor {divisor} (0 = auto)"),
+                    });
+                };
+                out.measurements.push(Measurement::relative(
                     &case,
                     HALF_STEP_METRIC,
                     rl.restitution,
-                    e,
+                    lig.restitution,
+                    HALF_STEP_BAR_PCT,
                 ));
             } else {
                 out.measurements.push(Measurement::relative(
@@ -582,7 +661,7 @@ impl Benchmark for DemContact {
         let t = analytic_hertz_duration(Partner::Wall, 0.1);
         for (metric, tag) in [
             ("restitution", "default scheme"),
-            (HALF_STEP_METRIC, "LIGGGHTS half-step scheme"),
+            (HALF_STEP_METRIC, "half-step option (LIGGGHTS' scheme)"),
         ] {
             for e in [0.051, 0.3, 0.9] {
                 let case = format!("wall e={e} u=0.1");
@@ -591,7 +670,10 @@ impl Benchmark for DemContact {
                     .filter(|r| r.case == case && r.metric == metric)
                     .filter_map(|r| {
                         let dt: f64 = r.resolution.strip_prefix("dt=")?.parse().ok()?;
-                        Some((dt / t, (r.error_pct / 100.0).max(1e-12)))
+                        // both against the requested e (the half-step rows' reference is
+                        // LIGGGHTS' e, which they match to round-off)
+                        let error = (r.value - e).abs() / e;
+                        Some((dt / t, error.max(1e-12)))
                     })
                     .collect();
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
