@@ -91,6 +91,20 @@ const IB_ARRAY_DENSE_REASON: &str = "c = 0.343: neighbouring spheres are 0.15 d 
      high with the default quadratic forcing and 24.9 / 20.6 / 11.5 % with the linear at 8 / 10 / 12 cells per \
      diameter (bar 3 %), falling with refinement (full tier of e5b4f95)";
 
+/// Why the jammed packing of the stability benchmark fails.
+const STABILITY_JAMMED_REASON: &str = "the seed's grain (E 5e6, e = 0.051, friction 0.6) packed random-dense at C = 0.55 in a \
+     3 mm walled cube blows up at the guard's auto step (2.8e-6 s = 0.02 T_Hertz at 2 x the wall's 0.01 m/s) at t = 9.3e-4 s, \
+     when the top wall has moved 9 um (C = 0.552): a grain reaches 21 m/s (the run stops at 1000 x the wall's speed), the \
+     largest overlap 0.102 d; with e = 0.5 or friction 0 it runs stable through 4 ms (measured with proppant run): the \
+     heavily damped frictional multi-contact is not stable at a step set from binary impacts at 2 max|v| (the guard's \
+     Hertz time ignores static overlaps and the number of contacts); open, reported to the lead";
+
+/// Why the resolved wall strike of the stability benchmark fails.
+const STABILITY_STRIKE_REASON: &str = "the sphere is released at 0.692 m/s (St = 1000) 0.1 d above the floor in a fluid at \
+     rest and reaches the wall at 0.248 m/s (St 359): the impulsive start (added mass) and the near-wall resistance at \
+     8 cells per diameter take 64 % of its speed; e_wet = 0.623 against Legendre et al.'s e_dry exp(-35/St) = 0.816 at \
+     St 359 (23.6 %); a set-up that reaches the wall at St 1000 (a longer run-up, a co-moving start) is not built yet";
+
 /// The known failures of both tiers (each entry names its tiers).
 pub const KNOWN_FAILURES: &[KnownFailure] = &[
     // fluid-verification (helper h1): the Re 1000 cavity at 64^2.
@@ -1191,6 +1205,39 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         measured_error: 11.481,
         ceiling: 12.629,
         reason: IB_ARRAY_DENSE_REASON,
+    },
+    // stability (helper stability): the seed's grain (e = 0.051, friction 0.6) in a walled
+    // random-dense packing blows up at the guard's auto step as soon as the moving wall
+    // loads it; the resolved sphere released at St = 1000 reaches the wall at St 359.
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "stability",
+        case: "dem jammed packing compressed to C = 0.64",
+        resolution: "quick",
+        metric: "peak-speed-over-wall-speed-abs",
+        measured_error: 2120.143,
+        ceiling: 2332.0,
+        reason: STABILITY_JAMMED_REASON,
+    },
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "stability",
+        case: "dem jammed packing compressed to C = 0.64",
+        resolution: "quick",
+        metric: "max-overlap-over-d-abs",
+        measured_error: 0.10188,
+        ceiling: 0.112,
+        reason: STABILITY_JAMMED_REASON,
+    },
+    KnownFailure {
+        tiers: QUICK,
+        benchmark: "stability",
+        case: "resolved sphere released at St = 1000 toward a wall",
+        resolution: "quick",
+        metric: "wet-restitution (ref Legendre 2006)",
+        measured_error: 23.636,
+        ceiling: 26.0,
+        reason: STABILITY_STRIKE_REASON,
     },
 ];
 

@@ -10,6 +10,7 @@ pub mod fractal_profile;
 pub mod fractal_surface;
 pub mod ib_drag_verification;
 pub mod sludge_line;
+pub mod stability;
 pub mod terminal_velocity;
 pub mod unresolved_rebound;
 pub mod wake_drag;
@@ -47,6 +48,7 @@ pub fn all() -> Vec<Box<dyn Benchmark>> {
         Box::new(ib_drag_verification::IbDragVerification),
         Box::new(wall_settling::WallSettling),
         Box::new(wake_drag::WakeDrag),
+        Box::new(stability::Stability),
     ]
 }
 

@@ -54,4 +54,5 @@ gates! {
     wake_drag => "wake-drag",
     wall_settling => "wall-settling",
     sludge_line => "sludge-line",
+    stability => "stability",
 }

@@ -70,6 +70,17 @@ pub fn step_with_dem(
     }
     let dt = interval as f64 * dem.dt();
     let p = dem.particles();
+    for i in 0..p.len() {
+        if !p.fixed[i] {
+            // rho_p = m / (4/3 pi r^3)
+            let density = p.mass[i] / crate::correlations::sphere_volume(p.radius[i]);
+            super::free::check_density_ratio(
+                "materials.density (free resolved particle)",
+                density,
+                fluid.density(),
+            )?;
+        }
+    }
     let report = ib.step(
         fluid,
         dt,
