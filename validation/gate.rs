@@ -1236,7 +1236,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         resolution: "quick",
         metric: "wet-restitution (ref Legendre 2006)",
         measured_error: 23.636,
-        ceiling: 26.0,
+        ceiling: 25.99,
         reason: STABILITY_STRIKE_REASON,
     },
 ];

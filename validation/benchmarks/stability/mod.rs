@@ -578,8 +578,12 @@ fn unresolved_cases(out: &mut RunOutput, progress: &dyn Progress) -> Result<()> 
         ));
         // the explicit exchange at the same step: refused, naming its exchange time
         let started = Instant::now();
-        let explicit = suspension_scene(c, interval, DragExchangeName::Explicit)
-            .and_then(|s| unresolved::build(&s, file).map(|_| ()));
+        // (built and run for the same CFD steps: the exchange time, too, falls once the
+        // grains move)
+        let explicit = suspension_scene(c, interval, DragExchangeName::Explicit).and_then(|s| {
+            let mut sim = unresolved::build(&s, file)?;
+            sim.run_steps(SUSPENSION_CFD_STEPS as u64)
+        });
         let (ok, msg) = refused_naming(
             &explicit,
             &["explicit drag exchange time", "particle response time"],
