@@ -970,8 +970,9 @@ impl Benchmark for Stability {
             ),
         ]
     }
-    fn resolutions(&self, tier: Tier) -> Vec<Resolution> {
-        vec![Resolution::new(tier.as_str(), 1.0)]
+    fn resolutions(&self, _tier: Tier) -> Vec<Resolution> {
+        // one set of cases, the same in both tiers
+        vec![Resolution::new("cases", 1.0)]
     }
     fn run(
         &self,
