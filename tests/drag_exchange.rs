@@ -1,9 +1,10 @@
 //! The unresolved coupling's drag exchange (`coupling.drag_exchange`): the explicit
 //! exchange refuses a CFD step longer than its exchange time 1 / (beta/m_p +
 //! K/(rho_f alpha_f)), naming both response times; the semi-implicit exchange (the fluid
-//! takes -K u at the new velocity, CFDEM's implicit Ksl) runs the dense suspension at that
-//! step and keeps it bounded, and gives the single settling particle the explicit
-//! exchange's terminal velocity.
+//! takes -K u at the new velocity, CFDEM's implicit Ksl; the particles beta (u_s - v) at
+//! every DEM step) runs the dense suspension at several particle response times and keeps
+//! it bounded, and gives the single settling particle the explicit exchange's terminal
+//! velocity.
 
 use proppant::scene::schema::{Coupling, DragExchangeName, Placement, TimeStep};
 use proppant::scene::{build, Scene};
@@ -73,16 +74,17 @@ fn the_explicit_exchange_refuses_a_step_above_its_exchange_time_and_the_semi_imp
         assert!(err.contains(words), "{words:?} missing from: {err}");
     }
 
-    // the semi-implicit exchange at 8e-4 s (400 x 2e-6 s, 2.5 x the explicit exchange
-    // time, within the particle response time): 30 CFD steps, bounded
-    let (scene, path) = dense_suspension(DragExchangeName::SemiImplicit, 400);
+    // the semi-implicit exchange at 4e-3 s (2000 x 2e-6 s: 12 x the explicit exchange
+    // time, 3 x the particle response time, within the fluid's CFL bound of ~7e-3 s): 5 CFD
+    // steps, bounded
+    let (scene, path) = dense_suspension(DragExchangeName::SemiImplicit, 2000);
     let mut sim = match build(&scene, &path) {
         Ok(sim) => sim,
-        Err(e) => panic!("the semi-implicit exchange refused 8e-4 s: {e}"),
+        Err(e) => panic!("the semi-implicit exchange refused 4e-3 s: {e}"),
     };
     let particle_time = sim.unresolved().unwrap().exchange_time();
-    assert!(particle_time > 8e-4, "{particle_time:e} s");
-    for _ in 0..30 {
+    assert!(particle_time < 2e-3, "{particle_time:e} s");
+    for _ in 0..5 {
         sim.step().unwrap();
     }
     let dem = sim.dem().unwrap();

@@ -123,6 +123,7 @@ impl DemSystem {
             torque,
             external_force,
             external_torque,
+            external_drag,
             radius,
             mass,
             inertia,
@@ -138,6 +139,7 @@ impl DemSystem {
         e.put(torque);
         e.put(external_force);
         e.put(external_torque);
+        e.put(external_drag);
         e.put(radius);
         e.put(mass);
         e.put(inertia);
@@ -195,6 +197,7 @@ impl DemSystem {
         p.torque = d.get()?;
         p.external_force = d.get()?;
         p.external_torque = d.get()?;
+        p.external_drag = d.get()?;
         p.radius = d.get()?;
         p.mass = d.get()?;
         p.inertia = d.get()?;
@@ -210,6 +213,7 @@ impl DemSystem {
             p.torque.len(),
             p.external_force.len(),
             p.external_torque.len(),
+            p.external_drag.len(),
             p.radius.len(),
             p.mass.len(),
             p.inertia.len(),

@@ -4,7 +4,7 @@
 //! Rayleigh/Hertz time-step guard and fault detection.
 //!
 //! Coupling hooks: [`Particles::external_force`] and [`Particles::external_torque`] are
-//! added at every step; [`Particles::fixed`] marks prescribed-motion particles;
+//! added at every step, and [`Particles::external_drag`]'s -beta v with the step's velocity; [`Particles::fixed`] marks prescribed-motion particles;
 //! [`Particles::id`] is stable across removals.
 //!
 //! Layout: state apart from stages. [`state`] holds the [`DemSystem`] (particles, walls,

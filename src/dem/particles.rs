@@ -22,6 +22,10 @@ pub struct Particles {
     pub external_force: Vec<[f64; 3]>,
     /// Coupling hook: torque added at every DEM step [N m].
     pub external_torque: Vec<[f64; 3]>,
+    /// Coupling hook: linear drag coefficient beta [kg/s]; every DEM step adds -beta v,
+    /// v the particle's velocity at the force evaluation (the semi-implicit exchange holds
+    /// beta u_f in `external_force`, so the particle sees beta (u_f - v) at every step).
+    pub external_drag: Vec<f64>,
     /// Radius [m] (polydisperse allowed).
     pub radius: Vec<f64>,
     /// Mass [kg].
@@ -105,6 +109,7 @@ impl Particles {
         self.torque.push([0.0; 3]);
         self.external_force.push([0.0; 3]);
         self.external_torque.push([0.0; 3]);
+        self.external_drag.push(0.0);
         self.radius.push(p.radius);
         self.mass.push(mass);
         self.inertia
@@ -160,6 +165,7 @@ impl Particles {
         compact(&mut self.torque, keep);
         compact(&mut self.external_force, keep);
         compact(&mut self.external_torque, keep);
+        compact(&mut self.external_drag, keep);
         compact(&mut self.radius, keep);
         compact(&mut self.mass, keep);
         compact(&mut self.inertia, keep);

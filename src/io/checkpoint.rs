@@ -2,7 +2,7 @@
 //! its bit pattern (`f64::to_bits`), so a restart continues bit-identically (JSON
 //! text would need a correctly rounding parser and cannot hold inf or NaN).
 //!
-//! Layout (version 6): a header of the magic `PROPPANT-CHECKPOINT`, the format version
+//! Layout (version 7): a header of the magic `PROPPANT-CHECKPOINT`, the format version
 //! (u32), the payload length in bytes (u64) and the CRC-32 (IEEE) of those three; then the
 //! payload, the fields in the order the writer emits them, each length-prefixed where
 //! variable; last the CRC-32 of everything before it. Integers and floats are
@@ -12,7 +12,8 @@
 //! file beside the target, flushed to disk and renamed into place ([`write_file`]), so a
 //! run killed while writing leaves the previous checkpoint intact.
 //!
-//! Versions: 6 added the payload length and header checksum (5 and older are refused).
+//! Versions: 6 added the payload length and header checksum (5 and older are refused); 7
+//! the particles' external drag coefficient (the semi-implicit exchange's particle side).
 
 use crate::{Error, Result};
 use std::path::Path;
@@ -20,7 +21,7 @@ use std::path::Path;
 /// Written at the start of every checkpoint file.
 pub const MAGIC: &[u8] = b"PROPPANT-CHECKPOINT";
 /// Bumped whenever the layout changes; older files are refused by name.
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// Appends values to a byte buffer.
 #[derive(Debug, Default)]

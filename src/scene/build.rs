@@ -640,7 +640,11 @@ fn particle_bytes(sys: &DemSystem) -> usize {
         + p.torque.capacity()
         + p.external_force.capacity()
         + p.external_torque.capacity())
-        + 8 * (p.radius.capacity() + p.mass.capacity() + p.inertia.capacity() + p.id.capacity())
+        + 8 * (p.radius.capacity()
+            + p.mass.capacity()
+            + p.inertia.capacity()
+            + p.id.capacity()
+            + p.external_drag.capacity())
         + 2 * p.material.capacity()
         + p.fixed.capacity()
 }

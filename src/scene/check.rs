@@ -240,15 +240,30 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
         if let Some(vt) = report.settling_velocity.value() {
             u = u.max(vt);
         }
-        let cfl_dt = if u > 0.0 {
-            scene.time.cfl * g.h / u
+        let cfl = scene.time.cfl;
+        let velocity_dt = if u > 0.0 {
+            cfl * g.h / u
         } else {
             f64::INFINITY
         };
-        let cfl_text = if u > 0.0 {
+        // the solver's bound for a body acceleration a, sqrt(CFL h / a) (stable_dt in
+        // fluid/step/time_step.rs), at a = |g| (the coupling's sources add to it in a run)
+        let acceleration_dt = if g_norm > 0.0 {
+            (cfl * g.h / g_norm).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let cfl_dt = velocity_dt.min(acceleration_dt);
+        let cfl_text = if acceleration_dt < velocity_dt {
             format!(
-                "CFL (eq 3.9): {} x h / u = {} x {:e} m / {:.3e} m/s",
-                scene.time.cfl, scene.time.cfl, g.h, u
+                "CFL (eq 3.9) acceleration bound: sqrt({cfl} x h / |g|) = sqrt({cfl} x {:e} m / \
+                 {g_norm:.4} m/s^2)",
+                g.h
+            )
+        } else if u > 0.0 {
+            format!(
+                "CFL (eq 3.9): {cfl} x h / u = {cfl} x {:e} m / {u:.3e} m/s",
+                g.h
             )
         } else {
             "CFL: no velocity scale (fluid at rest, no settling)".to_string()

@@ -344,8 +344,10 @@ pub enum Coupling {
         /// Fluid velocity and alpha_f the drag reads (default `kernel`, as CFDEM).
         #[serde(default)]
         velocity_sampling: VelocitySampling,
-        /// How the drag's reaction enters the fluid: `explicit` (the default) or
-        /// `semi-implicit` (`crate::coupling::unresolved::DragExchange`).
+        /// How the drag is exchanged: `explicit` (the default; the CFD step is refused above
+        /// the explicit exchange time) or `semi-implicit` (the drag coefficient implicit in
+        /// the fluid and at every DEM step in the particles: any CFD step the CFL limit
+        /// allows; `crate::coupling::unresolved::DragExchange`).
         #[serde(default, skip_serializing_if = "DragExchangeName::is_default")]
         drag_exchange: DragExchangeName,
     },

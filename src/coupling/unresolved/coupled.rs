@@ -65,6 +65,12 @@ pub trait ParticlePhase {
     }
     /// The force added at every DEM step (held by the coupling over its interval) [N].
     fn external_force_mut(&mut self) -> &mut [[f64; 3]];
+    /// The linear drag coefficient beta [kg/s] per particle whose force -beta v (v the
+    /// particle's velocity at each DEM step) the DEM adds at every step. `None` (the
+    /// default): the particle phase has no such hook and only the explicit exchange runs.
+    fn external_drag_mut(&mut self) -> Option<&mut [f64]> {
+        None
+    }
     /// The DEM time step [s].
     fn dt(&self) -> f64;
     /// One DEM step (may remove particles; the external force array follows them).
@@ -125,12 +131,19 @@ pub enum DragExchange {
     /// that exchange time (the factor would turn negative: overshoot, then divergence
     /// past twice it).
     Explicit,
-    /// The reaction split as CFDEM's implicit momentum exchange (Ksl in its UEqn): the
-    /// fluid receives sum beta (v_p - u_f^(n+1)) / V_c, i.e. K = sum beta / V_c taken at
-    /// the new fluid velocity, so the fluid's side is stable at any step; the particles
-    /// keep the held explicit force, so the CFD step is refused above the particle
-    /// response time m_p / beta. Unlike the explicit exchange the two impulses differ by
-    /// dt K (u_f^(n+1) - u_f at the particle), which vanishes in a steady state.
+    /// The drag coefficient treated implicitly on both sides, as CFDEM's implicit
+    /// momentum exchange (Ksl in its UEqn) and LIGGGHTS' `fix cfd/coupling/force/implicit`:
+    /// the fluid receives sum beta (v_p - u_f^(n+1)) / V_c, i.e. K = sum beta / V_c taken
+    /// at the new fluid velocity; each particle receives beta (u_s - v) at every DEM step
+    /// with its velocity of that step (the held force carries beta u_s and the non-drag
+    /// forces, [`ParticlePhase::external_drag_mut`] beta). The slip then decays over a CFD
+    /// step by exp(-dt/tau_p) - (dt K/rho_f alpha_f) / (1 + dt K/rho_f alpha_f), below 1 in
+    /// magnitude at any CFD step, so the CFD step is not limited by the exchange; the DEM
+    /// step is refused above the particle response time m_p / beta (velocity Verlet with
+    /// the drag at the drift velocity shrinks the slip by 1 - dt beta / m_p per step).
+    /// Unlike the explicit exchange the two impulses differ (the fluid sees v_p and u_f of
+    /// the evaluation and the new u_f, the particle its own velocity during the interval),
+    /// by an amount that vanishes in a steady state.
     SemiImplicit,
 }
 
@@ -236,7 +249,9 @@ pub struct UnresolvedCoupling {
     drag_coefficients: Vec<f64>,
     /// K = sum beta w / V_c [kg/(m^3 s)] per cell at the last evaluation.
     cell_drag_coefficient: Vec<f64>,
-    /// The shortest exchange time at the last evaluation [s] (see [`DragExchange`]).
+    /// The shortest exchange time at the last evaluation [s]: the explicit exchange time
+    /// (explicit), the particle response time m_p / beta (semi-implicit); see
+    /// [`DragExchange`].
     exchange_time: f64,
     /// Gaussian stencils of [`VelocitySampling::Smoothed`] (empty otherwise).
     sampling_stencils: ParticleStencils,
@@ -245,6 +260,12 @@ pub struct UnresolvedCoupling {
     cell_viscous_term: [Vec<f64>; 3],
     reactions: Vec<[f64; 3]>,
     on_particles: Vec<[f64; 3]>,
+    /// The semi-implicit exchange's held force f + beta v_p per particle (scratch).
+    held_forces: Vec<[f64; 3]>,
+    /// The particles' velocities at the last evaluation (semi-implicit exchange).
+    velocities_at_evaluation: Vec<[f64; 3]>,
+    /// beta (v_end - v_eval) per particle of the last evaluation (scratch).
+    velocity_changes: Vec<[f64; 3]>,
     sampled_velocity: Vec<[f64; 3]>,
     /// alpha_f at each particle from the sampling stencils ([`VelocitySampling::Smoothed`]).
     sampled_void_fraction: Vec<f64>,
@@ -274,6 +295,9 @@ impl UnresolvedCoupling {
             cell_viscous_term: Default::default(),
             reactions: Vec::new(),
             on_particles: Vec::new(),
+            held_forces: Vec::new(),
+            velocities_at_evaluation: Vec::new(),
+            velocity_changes: Vec::new(),
             sampled_velocity: Vec::new(),
             sampled_void_fraction: Vec::new(),
             ids_at_evaluation: Vec::new(),
@@ -294,8 +318,9 @@ impl UnresolvedCoupling {
         &self.stencils
     }
 
-    /// The shortest drag-exchange time of the last evaluation [s]: the CFD step must not
-    /// exceed it (see [`DragExchange`]).
+    /// The shortest drag-exchange time of the last evaluation [s]: the explicit exchange's
+    /// CFD step, the semi-implicit exchange's DEM step must not exceed it (see
+    /// [`DragExchange`]).
     pub fn exchange_time(&self) -> f64 {
         self.exchange_time
     }
@@ -407,9 +432,40 @@ impl UnresolvedCoupling {
             self.radii_at_evaluation.extend_from_slice(dem.radii());
         }
         self.check_exchange_time(fluid, dem, &props)?;
-        dem.external_force_mut()
-            .copy_from_slice(&self.on_particles[..n]);
         let semi_implicit = self.settings.drag_exchange == DragExchange::SemiImplicit;
+        if semi_implicit {
+            // the particle's drag beta (u_s - v) at every DEM step: beta v_p (the drag's
+            // particle-velocity part at this evaluation) moves from the held force to the
+            // DEM's drag hook
+            let velocities = dem.velocities();
+            self.velocities_at_evaluation.clear();
+            self.velocities_at_evaluation
+                .extend_from_slice(&velocities[..n]);
+            self.held_forces.clear();
+            self.held_forces.extend((0..n).map(|p| {
+                let (f, beta, v) = (
+                    self.on_particles[p],
+                    self.drag_coefficients[p],
+                    velocities[p],
+                );
+                [f[0] + beta * v[0], f[1] + beta * v[1], f[2] + beta * v[2]]
+            }));
+            dem.external_force_mut().copy_from_slice(&self.held_forces);
+            let Some(drag) = dem.external_drag_mut() else {
+                return Err(Error::invalid(
+                    "coupling.drag_exchange",
+                    "semi-implicit",
+                    "\"explicit\" for this particle phase (it has no implicit drag hook)",
+                ));
+            };
+            drag.copy_from_slice(&self.drag_coefficients[..n]);
+        } else {
+            dem.external_force_mut()
+                .copy_from_slice(&self.on_particles[..n]);
+            if let Some(drag) = dem.external_drag_mut() {
+                drag.fill(0.0);
+            }
+        }
         if semi_implicit {
             // the fluid takes sum beta (v_p - u_f^(n+1)): the explicit part is
             // -(reaction - beta u_s) = beta v_p - (the reaction's non-drag part)
@@ -492,29 +548,32 @@ impl UnresolvedCoupling {
             }
         }
         self.exchange_time = 1.0 / worst.0;
-        let dt = self.settings.dem_steps_per_cfd_step as f64 * dem.dt();
-        if dt > self.exchange_time {
-            let (_, p, particle_time, fluid_time) = worst;
-            let allowed = if explicit {
-                format!(
-                    "<= the explicit drag exchange time 1 / (beta/m_p + K/(rho_f alpha_f)) = \
-                     {:.4e} s at particle {p} (particle response time m_p/beta = \
-                     {particle_time:.4e} s, fluid response time rho_f alpha_f/K = \
-                     {fluid_time:.4e} s): lower time.dem_dt or coupling.interval, or set \
-                     coupling.drag_exchange = \"semi-implicit\"",
-                    self.exchange_time
-                )
-            } else {
-                format!(
-                    "<= the particle response time m_p/beta = {particle_time:.4e} s at \
-                     particle {p} (the semi-implicit exchange holds the particles' drag \
-                     explicit over the CFD step): lower time.dem_dt or coupling.interval"
-                )
-            };
+        let (_, p, particle_time, fluid_time) = worst;
+        if explicit {
+            let dt = self.settings.dem_steps_per_cfd_step as f64 * dem.dt();
+            if dt > self.exchange_time {
+                return Err(Error::invalid(
+                    "coupling CFD step (time.dem_dt x coupling.interval)",
+                    format!("{dt:.4e} s"),
+                    format!(
+                        "<= the explicit drag exchange time 1 / (beta/m_p + K/(rho_f alpha_f)) = \
+                         {:.4e} s at particle {p} (particle response time m_p/beta = \
+                         {particle_time:.4e} s, fluid response time rho_f alpha_f/K = \
+                         {fluid_time:.4e} s): lower time.dem_dt or coupling.interval, or set \
+                         coupling.drag_exchange = \"semi-implicit\"",
+                        self.exchange_time
+                    ),
+                ));
+            }
+        } else if dem.dt() > self.exchange_time {
             return Err(Error::invalid(
-                "coupling CFD step (time.dem_dt x coupling.interval)",
-                format!("{dt:.4e} s"),
-                allowed,
+                "time.dem_dt",
+                format!("{:.4e} s", dem.dt()),
+                format!(
+                    "<= the particle response time m_p/beta = {particle_time:.4e} s at particle \
+                     {p} (the semi-implicit exchange applies the drag at every DEM step, \
+                     explicitly in the step's velocity)"
+                ),
             ));
         }
         Ok(())
@@ -563,8 +622,52 @@ impl UnresolvedCoupling {
             dem.advance()?;
         }
         self.times.dem += t1.elapsed().as_secs_f64();
+        if self.settings.drag_exchange == DragExchange::SemiImplicit {
+            self.refresh_implicit_source(fluid, dem);
+        }
         self.steps += 1;
         Ok(())
+    }
+
+    /// The semi-implicit exchange's explicit part beta v_p, moved to the particles'
+    /// velocities at the end of the DEM sub-steps: the next CFD solve then meets the
+    /// particles as they are (CFDEM likewise hands the fluid the particles' state after the
+    /// DEM run). Without it the fluid would see velocities one CFD step old, which at a CFD
+    /// step of several particle response times reverses the slip. Adds beta (v_end -
+    /// v_eval) with the stencils of the evaluation; a particle the DEM removed in between
+    /// keeps its evaluation velocity.
+    fn refresh_implicit_source(&mut self, fluid: &mut impl FluidPhase, dem: &impl ParticlePhase) {
+        let n_eval = self.velocities_at_evaluation.len();
+        self.velocity_changes.clear();
+        self.velocity_changes.resize(n_eval, [0.0; 3]);
+        let now = dem.velocities();
+        let mut record = |e: usize, k: usize| {
+            let (beta, held) = (self.drag_coefficients[e], self.velocities_at_evaluation[e]);
+            for d in 0..3 {
+                self.velocity_changes[e][d] = beta * (now[k][d] - held[d]);
+            }
+        };
+        if now.len() == n_eval {
+            for e in 0..n_eval {
+                record(e, e);
+            }
+        } else if let Some(ids) = dem.ids() {
+            // removal keeps the order of the rest: walk both id lists
+            let mut k = 0;
+            for (e, id) in self.ids_at_evaluation.iter().enumerate() {
+                if k < ids.len() && ids[k] == *id {
+                    record(e, k);
+                    k += 1;
+                }
+            }
+        }
+        let grid = fluid.domain().grid;
+        self.stencils.distribute(
+            &grid,
+            &self.velocity_changes,
+            1.0,
+            fluid.momentum_source_mut(),
+        );
     }
 
     /// Particles a DEM destroy boundary removed during the sub-steps leave the domain
@@ -868,6 +971,168 @@ mod tests {
             // the particles slowed towards the fluid: drag acted
             assert!(dem.v[0][0] < 0.05 * 0.9, "{:?}", dem.v[0]);
             assert_eq!(c.steps, 200);
+        }
+    }
+
+    /// The well-mixed fluid with the implicit exchange term: M u^(n+1) = M u^n + dt V_c
+    /// sum (S - K u^(n+1)).
+    struct MixedImplicitFluid {
+        inner: MixedFluid,
+        k: Vec<f64>,
+    }
+
+    impl FluidPhase for MixedImplicitFluid {
+        fn domain(&self) -> CouplingDomain {
+            self.inner.domain()
+        }
+        fn properties(&self) -> FluidProperties {
+            self.inner.properties()
+        }
+        fn advance(&mut self, dt: f64) -> Result<()> {
+            let g = self.inner.domain.grid;
+            let mass = 1000.0 * g.cell_volume() * g.cells() as f64;
+            let k_total: f64 = self.k.iter().sum::<f64>() * g.cell_volume();
+            for d in 0..3 {
+                let s: f64 = self.inner.source[d].iter().sum::<f64>() * g.cell_volume();
+                let u = &mut self.inner.velocity[d];
+                *u = (mass * *u + dt * s) / (mass + dt * k_total);
+            }
+            Ok(())
+        }
+        fn cell_velocity(&self, cell: usize) -> [f64; 3] {
+            self.inner.cell_velocity(cell)
+        }
+        fn velocity_at(&self, x: [f64; 3]) -> [f64; 3] {
+            self.inner.velocity_at(x)
+        }
+        fn pressure_gradient(&self, cell: usize) -> [f64; 3] {
+            self.inner.pressure_gradient(cell)
+        }
+        fn viscous_term(&self, cell: usize) -> [f64; 3] {
+            self.inner.viscous_term(cell)
+        }
+        fn void_fraction_mut(&mut self) -> &mut [f64] {
+            self.inner.void_fraction_mut()
+        }
+        fn momentum_source_mut(&mut self) -> &mut [Vec<f64>; 3] {
+            self.inner.momentum_source_mut()
+        }
+        fn drag_coefficient_mut(&mut self) -> Option<&mut [f64]> {
+            Some(&mut self.k)
+        }
+    }
+
+    /// Free particles with the DEM's drag hook: v += dt (f - beta v) / m per step.
+    struct DraggedParticles {
+        inner: FreeParticles,
+        beta: Vec<f64>,
+    }
+
+    impl ParticlePhase for DraggedParticles {
+        fn positions(&self) -> &[[f64; 3]] {
+            &self.inner.x
+        }
+        fn radii(&self) -> &[f64] {
+            &self.inner.r
+        }
+        fn velocities(&self) -> &[[f64; 3]] {
+            &self.inner.v
+        }
+        fn masses(&self) -> &[f64] {
+            &self.inner.m
+        }
+        fn external_force_mut(&mut self) -> &mut [[f64; 3]] {
+            &mut self.inner.f
+        }
+        fn external_drag_mut(&mut self) -> Option<&mut [f64]> {
+            Some(&mut self.beta)
+        }
+        fn dt(&self) -> f64 {
+            self.inner.dt
+        }
+        fn advance(&mut self) -> Result<()> {
+            let p = &mut self.inner;
+            for i in 0..p.x.len() {
+                for d in 0..3 {
+                    p.v[i][d] += (p.f[i][d] - self.beta[i] * p.v[i][d]) / p.m[i] * p.dt;
+                    p.x[i][d] += p.v[i][d] * p.dt;
+                }
+            }
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn the_semi_implicit_exchange_relaxes_the_slip_at_ten_response_times_and_refuses_a_dem_step_above_one(
+    ) {
+        let grid = Grid::new(6, 6, 6, 1e-3, [0.0; 3]).unwrap();
+        let n_cells = grid.cells();
+        let r = 2.5e-4;
+        let m = 2600.0 * crate::correlations::sphere_volume(r);
+        let fresh = |dt: f64| {
+            let fluid = MixedImplicitFluid {
+                inner: MixedFluid {
+                    domain: CouplingDomain::new(grid, [true; 3]),
+                    velocity: [0.05, 0.0, 0.0],
+                    alpha: vec![1.0; n_cells],
+                    source: [vec![0.0; n_cells], vec![0.0; n_cells], vec![0.0; n_cells]],
+                },
+                k: vec![0.0; n_cells],
+            };
+            let dem = DraggedParticles {
+                inner: FreeParticles {
+                    x: vec![[3.1e-3, 2.9e-3, 3.0e-3]],
+                    v: vec![[0.0; 3]],
+                    r: vec![r],
+                    m: vec![m],
+                    f: vec![[0.0; 3]],
+                    dt,
+                },
+                beta: vec![0.0],
+            };
+            (fluid, dem)
+        };
+        let settings = |interval: usize| CouplingSettings {
+            model: CouplingModel::ModelB,
+            scheme: VoidFractionScheme::smoothed(),
+            dem_steps_per_cfd_step: interval,
+            drag_exchange: DragExchange::SemiImplicit,
+            ..CouplingSettings::seed_default()
+        };
+        // the particle response time m_p / beta of the grain at rest in the 0.05 m/s stream
+        let (mut fluid, mut dem) = fresh(1e-6);
+        let mut c = UnresolvedCoupling::new(settings(1)).unwrap();
+        c.evaluate(&mut fluid, &mut dem).unwrap();
+        let tau = c.exchange_time();
+        assert!(tau > 1e-4 && tau < 1.0, "tau_p {tau:e} s");
+        assert_eq!(dem.beta[0], m / tau);
+
+        // CFD step 10 tau_p (500 DEM steps of tau_p / 50): the slip shrinks at every CFD step
+        // and never changes sign (the explicit exchange refuses any step above ~tau_p)
+        let (mut fluid, mut dem) = fresh(tau / 50.0);
+        let mut c = UnresolvedCoupling::new(settings(500)).unwrap();
+        c.evaluate(&mut fluid, &mut dem).unwrap();
+        let mut slip = fluid.inner.velocity[0] - dem.inner.v[0][0];
+        for _ in 0..8 {
+            c.step(&mut fluid, &mut dem).unwrap();
+            let now = fluid.inner.velocity[0] - dem.inner.v[0][0];
+            // (down to round-off: 1e-13 of the 0.05 m/s stream)
+            let floor = 1e-13 * 0.05;
+            assert!(
+                now.is_finite() && now > -floor,
+                "the slip reversed: {slip} -> {now}"
+            );
+            assert!(now < 0.5 * slip || now < floor, "{slip} -> {now}");
+            slip = now;
+        }
+        assert!(slip.abs() < 1e-13 * 0.05, "slip {slip} m/s left");
+
+        // a DEM step above tau_p: refused naming time.dem_dt and the particle response time
+        let (mut fluid, mut dem) = fresh(1.5 * tau);
+        let mut c = UnresolvedCoupling::new(settings(1)).unwrap();
+        let err = c.evaluate(&mut fluid, &mut dem).unwrap_err().to_string();
+        for words in ["time.dem_dt", "particle response time"] {
+            assert!(err.contains(words), "{words:?} missing from: {err}");
         }
     }
 }

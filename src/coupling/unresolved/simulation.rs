@@ -68,6 +68,9 @@ impl ParticlePhase for DemSystem {
     fn external_force_mut(&mut self) -> &mut [[f64; 3]] {
         &mut self.particles_mut().external_force
     }
+    fn external_drag_mut(&mut self) -> Option<&mut [f64]> {
+        Some(&mut self.particles_mut().external_drag)
+    }
     fn dt(&self) -> f64 {
         DemSystem::dt(self)
     }

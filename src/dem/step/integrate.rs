@@ -105,6 +105,17 @@ impl DriftContext {
     }
 }
 
+/// The coupling hook of one particle: the held force and torque, and the linear drag
+/// coefficient beta with the particle's velocity at this force evaluation (the drift
+/// velocity v(n+1/2) of the step), whose force -beta v is added.
+#[derive(Clone, Copy)]
+struct ExternalHook<'a> {
+    force: &'a [f64; 3],
+    torque: &'a [f64; 3],
+    drag: f64,
+    velocity: [f64; 3],
+}
+
 /// The total force and torque on one particle: `own` (its pairs and walls), then the
 /// reactions of the touching near pairs `near_incoming[reactions.0..reactions.1]` in that
 /// order, gravity m g and the external hook if it is in use.
@@ -116,7 +127,7 @@ fn total_load(
     own: ([f64; 3], [f64; 3]),
     mass: f64,
     gravity: [f64; 3],
-    hook: Option<(&[f64; 3], &[f64; 3])>,
+    hook: Option<ExternalHook>,
 ) -> ([f64; 3], [f64; 3]) {
     let (mut fi, mut ti) = own;
     if reactions.0 != reactions.1 {
@@ -129,10 +140,17 @@ fn total_load(
         }
     }
     match hook {
-        Some((ext_f, ext_t)) => {
+        Some(h) => {
             for d in 0..3 {
-                fi[d] += mass * gravity[d] + ext_f[d];
-                ti[d] += ext_t[d];
+                fi[d] += mass * gravity[d] + h.force[d];
+                ti[d] += h.torque[d];
+            }
+            // (skipped at beta = 0, so an explicit exchange's sums keep every bit)
+            if h.drag != 0.0 {
+                // F = -beta v (the implicit drag's particle side)
+                for (f, v) in fi.iter_mut().zip(h.velocity) {
+                    *f -= h.drag * v;
+                }
             }
         }
         None => {
@@ -260,12 +278,13 @@ impl DemSystem {
         let out = &self.pair_output;
         let p = &mut self.particles;
         let external = self.external_active;
-        let (mass, inertia, fixed, ext_f, ext_t) = (
+        let (mass, inertia, fixed, ext_f, ext_t, ext_drag) = (
             &p.mass,
             &p.inertia,
             &p.fixed,
             &p.external_force,
             &p.external_torque,
+            &p.external_drag,
         );
         let b = block.clone();
         let len = b.len();
@@ -301,6 +320,7 @@ impl DemSystem {
                     let (mass, inertia, fixed) =
                         (&mass[i0..i0 + n], &inertia[i0..i0 + n], &fixed[i0..i0 + n]);
                     let (ext_f, ext_t) = (&ext_f[i0..i0 + n], &ext_t[i0..i0 + n]);
+                    let ext_drag = &ext_drag[i0..i0 + n];
                     let incoming_start = &nl.near_incoming_start[i0..i0 + n + 1];
                     let mut all_finite = true;
                     let mut flags = DriftFlags::default();
@@ -310,7 +330,12 @@ impl DemSystem {
                         let (dt, half) = (ctx.dt, ctx.half);
                         let mut largest_speed_sq = 0.0;
                         for k in 0..n {
-                            let hook = external.then(|| (&ext_f[k], &ext_t[k]));
+                            let hook = external.then(|| ExternalHook {
+                                force: &ext_f[k],
+                                torque: &ext_t[k],
+                                drag: ext_drag[k],
+                                velocity: v[k],
+                            });
                             let reactions = (incoming_start[k], incoming_start[k + 1]);
                             let (fi, ti) =
                                 total_load(nl, out, reactions, (sf[k], st[k]), mass[k], g, hook);
@@ -353,7 +378,12 @@ impl DemSystem {
                         return (!all_finite, flags);
                     }
                     for k in 0..n {
-                        let hook = external.then(|| (&ext_f[k], &ext_t[k]));
+                        let hook = external.then(|| ExternalHook {
+                            force: &ext_f[k],
+                            torque: &ext_t[k],
+                            drag: ext_drag[k],
+                            velocity: v[k],
+                        });
                         let reactions = (incoming_start[k], incoming_start[k + 1]);
                         let (fi, ti) =
                             total_load(nl, out, reactions, (sf[k], st[k]), mass[k], g, hook);

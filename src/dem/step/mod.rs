@@ -127,7 +127,9 @@ impl DemSystem {
     fn refresh_external_flag(&mut self) {
         let p = &self.particles;
         let nonzero = |v: &[[f64; 3]]| v.iter().any(|x| x.iter().any(|&c| c != 0.0));
-        self.external_active = nonzero(&p.external_force) || nonzero(&p.external_torque);
+        self.external_active = nonzero(&p.external_force)
+            || nonzero(&p.external_torque)
+            || p.external_drag.iter().any(|&b| b != 0.0);
     }
 
     /// Contact, gravity and external forces; with `kick = Some(dt)` also the second half kick,

@@ -57,10 +57,11 @@ const DENSE_LIMIT: f64 = 0.58;
 /// Concentrations of the dense suspension (the seed's 10-50 % and the packing's limit).
 /// (58 % is the packing's limit; 0.579 keeps the rounded particle count under it.)
 const CONCENTRATIONS: [f64; 4] = [0.10, 0.30, 0.50, DENSE_LIMIT - 1e-3];
-/// Fraction of the particle response time the semi-implicit CFD step is set to.
-const RESPONSE_FRACTION: f64 = 0.9;
-/// CFD steps of each dense suspension.
-const SUSPENSION_CFD_STEPS: usize = 20;
+/// Courant number of the dense suspensions' CFD step: the CFL limit (eq 3.9, CFL <= 1).
+const SUSPENSION_CFL: f64 = 1.0;
+/// CFD steps of each dense suspension (at the CFL step an unstable exchange grows by
+/// orders of magnitude per step; three steps are 0.13 s, a box height of settling at C = 10 %).
+const SUSPENSION_CFD_STEPS: usize = 3;
 /// Seed schemes at x/d = 1 (centre, divided): the final speed must overestimate eqs 1.1-1.3
 /// by at least terminal-velocity's bar for that mesh (FINE_TOLERANCE_PCT, 3 %) [%].
 const OVERESTIMATE_MIN_PCT: f64 = 3.0;
@@ -138,8 +139,9 @@ fn refused_naming(result: &Result<()>, words: &[&str]) -> (bool, String) {
     }
 }
 
-/// The number of seconds that follows `label` in `message` ("<label><number> s").
-fn named_seconds(message: &str, label: &str) -> Option<f64> {
+/// The bound a CFL refusal names ("allowed <= <number> s").
+fn named_bound(message: &str) -> Option<f64> {
+    let label = "<= ";
     let rest = &message[message.find(label)? + label.len()..];
     rest.split_whitespace().next()?.parse().ok()
 }
@@ -468,6 +470,7 @@ fn suspension_scene(c: f64, interval: usize, exchange: DragExchangeName) -> Resu
         .ok_or_else(|| Error::Fault("the sludge-line scene has particles".into()))?;
     group.placement = Placement::RandomDense;
     group.volume_fraction = Some(c);
+    s.time.cfl = SUSPENSION_CFL;
     if let Coupling::Unresolved {
         interval: i,
         drag_exchange,
@@ -523,42 +526,52 @@ fn unresolved_cases(out: &mut RunOutput, progress: &dyn Progress) -> Result<()> 
         &unresolved::settling_sphere(&base)?,
         proppant::correlations::SingleSphereDrag::DallaValle,
     )?;
+    let mut mean_speeds = Vec::with_capacity(CONCENTRATIONS.len());
+    let mut suspension_wall_s = 0.0;
     for c in CONCENTRATIONS {
         let pct = (100.0 * c).round();
         let started = Instant::now();
         progress.update(&format!("suspension C = {pct} %"), 0.0);
-        // the particle response time of the semi-implicit exchange, from the built state
+        // the largest CFD step the CFL limit allows: the fluid solver's own bound at CFL 1
+        // (stable_dt: CFL h / u and sqrt(CFL h / a), a = |g| + the coupling's sources) of
+        // the built scene; it falls as the grains start to move, so a run the fluid refuses
+        // mid-way is rerun at the bound its refusal names (up to 6 runs)
         let probe = unresolved::build(
-            &suspension_scene(c, 10, DragExchangeName::SemiImplicit)?,
+            &suspension_scene(c, 1, DragExchangeName::SemiImplicit)?,
             file,
         )?;
-        let tau = probe
-            .unresolved()
-            .ok_or_else(|| Error::Fault("an unresolved scene".into()))?
-            .exchange_time();
+        let mut limit = probe
+            .fluid()
+            .ok_or_else(|| Error::Fault("an unresolved scene has a fluid".into()))?
+            .stable_dt(SUSPENSION_CFL);
         drop(probe);
-        // the response time falls as the grains start to move (beta grows with the slip): a
-        // run refused mid-way is rerun at 0.9 x the response time its refusal names
-        let mut tau = tau;
-        let mut interval = ((RESPONSE_FRACTION * tau / dem_dt).floor() as usize).max(1);
+        let mut interval = ((limit / dem_dt).floor() as usize).max(1);
         let mut tries = 0;
         let run = loop {
             tries += 1;
             let run = suspension_run(c, interval, v_t);
             let lower = match &run {
-                Err(e) => named_seconds(&e.to_string(), "m_p/beta = ").filter(|t| *t < tau),
+                Err(e) => named_bound(&e.to_string()).filter(|t| *t < limit),
                 Ok(_) => None,
             };
             match lower {
                 Some(t) if tries < 6 => {
-                    tau = t;
-                    interval = ((RESPONSE_FRACTION * tau / dem_dt).floor() as usize).max(1);
+                    limit = t;
+                    interval = ((limit / dem_dt).floor() as usize).max(1);
                 }
                 _ => break run,
             }
         };
+        // what `proppant check` says of the scene at that step
+        let verdict = proppant::scene::check(
+            &suspension_scene(c, interval, DragExchangeName::SemiImplicit)?,
+            file,
+        )?
+        .cfd_step
+        .map(|s| s.limited_by)
+        .unwrap_or_default();
         let cfd_dt = interval as f64 * dem_dt;
-        let case = format!("unresolved C = {pct} % semi-implicit at 0.9 tau_p");
+        let case = format!("unresolved C = {pct} % semi-implicit at the CFL-1 step");
         let (ratio, n) = match &run {
             Ok(r) => *r,
             Err(_) => (f64::NAN, 0.0),
@@ -567,12 +580,17 @@ fn unresolved_cases(out: &mut RunOutput, progress: &dyn Progress) -> Result<()> 
             at_most(&case, "mean-speed-over-terminal-speed-abs", ratio, 1.0)
                 .with_wall_s(started.elapsed().as_secs_f64()),
         );
+        mean_speeds.push(ratio);
+        suspension_wall_s += started.elapsed().as_secs_f64();
         out.notes.push(format!(
-            "unresolved C = {pct} %: particle response time {tau:.4e} s ({tries} run(s)), CFD step \
-             {interval} x {dem_dt:e} s = {cfd_dt:.4e} s, {n} grains, {SUSPENSION_CFD_STEPS} CFD \
-             steps: {}",
+            "unresolved C = {pct} %: CFD step {interval} x {dem_dt:e} s = {cfd_dt:.4e} s (the \
+             fluid's CFL-{SUSPENSION_CFL} bound {limit:.4e} s, {tries} run(s); proppant check: \
+             {verdict}), {n} grains, {SUSPENSION_CFD_STEPS} CFD steps: {}",
             match &run {
-                Ok((r, _)) => format!("mean speed {:.4e} m/s = {r:.4} v_t (v_t = {v_t:.4e} m/s)", r * v_t),
+                Ok((r, _)) => format!(
+                    "mean speed {:.4e} m/s = {r:.4} v_t (v_t = {v_t:.4e} m/s)",
+                    r * v_t
+                ),
                 Err(e) => format!("failed: {e}"),
             }
         ));
@@ -600,6 +618,24 @@ fn unresolved_cases(out: &mut RunOutput, progress: &dyn Progress) -> Result<()> 
             "unresolved C = {pct} % explicit at {cfd_dt:.4e} s: {msg}"
         ));
     }
+
+    // Richardson-Zaki's trend (seed eq 4.1): the denser suspension settles slower
+    let falling = mean_speeds.windows(2).all(|w| w[1] < w[0]);
+    out.measurements.push(
+        check(
+            "unresolved C = 10-58 % semi-implicit at the CFL-1 step",
+            "mean-speed-falls-with-concentration (1 = yes)",
+            falling,
+        )
+        .with_wall_s(suspension_wall_s),
+    );
+    out.notes.push(format!(
+        "unresolved C = 10-58 %: mean speed / v_t {:?} (Richardson-Zaki: falling with C)",
+        mean_speeds
+            .iter()
+            .map(|r| format!("{r:.4}"))
+            .collect::<Vec<_>>()
+    ));
 
     // x/d = 1 for each void-fraction scheme (Model A, Di Felice, each scheme's own sampling)
     let v_ref = tv::reference_terminal_velocity()?;
@@ -934,7 +970,7 @@ impl Benchmark for Stability {
          pairs: KE ratio e^2), a quartz grain on a plane at 10 m/s (restitution), 10^6 steps \
          of a closed elastic box (energy drift), a random-dense packing compressed by a wall \
          to C = 0.64 (largest overlap); the unresolved dense suspension at C = 10-58 % with \
-         the semi-implicit drag exchange at 0.9 of its particle response time (bounded) and \
+         the semi-implicit drag exchange at the CFL-1 fluid step (bounded) and \
          the explicit exchange at the same step (refused naming its exchange time), the \
          single settling particle at x/d = 1 with the centre and divided schemes (the seed's \
          Fig 4.1 overshoot and oscillation reproduced) and the smoothed scheme (no \
