@@ -106,11 +106,25 @@ fn main() -> ExitCode {
         }
     }
     let to_run = |name: &str| selected(name) && !loaded.iter().any(|r| r.name == name);
-    // the expected time: what the same benchmarks took in the last run stored in `out`
-    let earlier: Vec<_> = stored
-        .iter()
-        .filter(|r| r.tier == tier && to_run(&r.name))
-        .collect();
+    // the expected time: what the same benchmarks took in the last run stored in `out`, or
+    // (no stored results: a fresh clone, results/ is not committed) in its committed
+    // summary.csv (each resolution's longest row wall time)
+    let summary = out.join("summary.csv");
+    let committed = if stored.iter().any(|r| r.tier == tier) || !summary.exists() {
+        Vec::new()
+    } else {
+        report::results_from_summary(&summary, tier).unwrap_or_default()
+    };
+    let (earlier, source): (Vec<_>, String) = if committed.is_empty() {
+        let runs = stored
+            .iter()
+            .filter(|r| r.tier == tier && to_run(&r.name))
+            .collect();
+        (runs, format!("the last run stored in {}", out.display()))
+    } else {
+        let runs = committed.iter().filter(|r| to_run(&r.name)).collect();
+        (runs, format!("{}", summary.display()))
+    };
     let expected: f64 = earlier
         .iter()
         .flat_map(|r| r.resolutions.iter().map(|x| x.2))
@@ -132,12 +146,11 @@ fn main() -> ExitCode {
         );
     } else {
         eprintln!(
-            "[vv] tier {}: {count} benchmark(s) to run{resumed}; expected about {:.1} min ({} of them took {:.0} s in the last run stored in {})",
+            "[vv] tier {}: {count} benchmark(s) to run{resumed}; expected about {:.1} min ({} of them took {:.0} s in {source})",
             tier.as_str(),
             expected / 60.0,
             earlier.len(),
             expected,
-            out.display()
         );
     }
     let mut all_passed = true;
