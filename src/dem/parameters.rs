@@ -22,9 +22,13 @@ pub enum DampingVelocity {
     /// The half-step velocity v(n+1/2), exactly as LIGGGHTS 3.8 (`fix nve/sphere` then
     /// pair forces): the realised restitution converges to first order in dt.
     HalfStep,
-    /// The predicted velocity v(n+1/2) + dt/2 a(n) for the damping terms, and the normal
-    /// damping impulse integrated exactly over a window of one step (see
-    /// [`crate::dem::contact::evaluate`]): e stays accurate at coarse steps (beyond LIGGGHTS).
+    /// The predicted velocity v(n+1/2) + dt/2 a(n+1), a(n+1) extrapolated as 2 a(n) -
+    /// a(n-1) (`integrate.rs`), for the damping terms, and the normal damping impulse
+    /// integrated exactly over a window of one step (see [`crate::dem::contact::evaluate`]):
+    /// e stays accurate at coarse steps (beyond LIGGGHTS). The extrapolation roughly halves
+    /// the step at which a strongly damped mode stays stable: a random-dense packing of
+    /// e = 0.051 grains with friction blows up at the guard's auto step with it and not with
+    /// `HalfStep` (stability benchmark, its README).
     Predicted,
 }
 
