@@ -147,6 +147,13 @@ fn run(scene: &Path, out: Option<PathBuf>, restart: Option<PathBuf>) -> ExitCode
                     proppant::dem::COUPLED_OVERSHOOT_LIMIT
                 );
             }
+            if let Some((n, worst)) = summary.damping_exceedances.filter(|g| g.0 > 0) {
+                println!(
+                    "warning: DEM time-step guard: {n} checks found the fixed dem_dt above the contact-damping \
+                     bound of the grains' contacts (worst {worst:.3} x; a conservative bound, not refused: \
+                     dem_dt = \"auto\" keeps under it; a dense packing of strongly damped grains can blow up above it)"
+                );
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -92,12 +92,12 @@ const IB_ARRAY_DENSE_REASON: &str = "c = 0.343: neighbouring spheres are 0.15 d 
      diameter (bar 3 %), falling with refinement (full tier of e5b4f95)";
 
 /// Why the jammed packing of the stability benchmark fails.
-const STABILITY_JAMMED_REASON: &str = "the seed's grain (E 5e6, e = 0.051, friction 0.6) packed random-dense at C = 0.55 in a \
-     3 mm walled cube blows up at the guard's auto step (2.8e-6 s = 0.02 T_Hertz at 2 x the wall's 0.01 m/s) at t = 9.3e-4 s, \
-     when the top wall has moved 9 um (C = 0.552): a grain reaches 21 m/s (the run stops at 1000 x the wall's speed), the \
-     largest overlap 0.102 d; with e = 0.5 or friction 0 it runs stable through 4 ms (measured with proppant run): the \
-     heavily damped frictional multi-contact is not stable at a step set from binary impacts at 2 max|v| (the guard's \
-     Hertz time ignores static overlaps and the number of contacts); open, reported to the lead";
+const STABILITY_JAMMED_REASON: &str = "stable since the guard's contact-damping bound (peak grain speed 4.6 x the wall's, \
+     bar 10 x; before it the auto step of 2.8e-6 s blew up at t = 9.3e-4 s with the default predicted damping velocity); \
+     the seed's soft grain (E 5e6 Pa, e = 0.051, friction 0.6) packed random-dense at C = 0.55 in a 3 mm walled cube and \
+     squeezed by the top wall to C = 0.640 overlaps 0.138 d at its most loaded contact (bar 0.1 d, where Hertz's \
+     small-strain law ends): the set-up's E and target C are beyond the law's range, not a numerical failure; a stiffer \
+     grain would overlap less at the same C (not run)";
 
 /// Why the resolved wall strike of the stability benchmark fails.
 const STABILITY_STRIKE_REASON: &str = "the sphere is released at 0.692 m/s (St = 1000) 0.1 d above the floor in a fluid at \
@@ -1206,27 +1206,16 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         ceiling: 12.629,
         reason: IB_ARRAY_DENSE_REASON,
     },
-    // stability (helper stability): the seed's grain (e = 0.051, friction 0.6) in a walled
-    // random-dense packing blows up at the guard's auto step as soon as the moving wall
-    // loads it; the resolved sphere released at St = 1000 reaches the wall at St 359.
-    KnownFailure {
-        tiers: BOTH,
-        benchmark: "stability",
-        case: "dem jammed packing compressed to C = 0.64",
-        resolution: "cases",
-        metric: "peak-speed-over-wall-speed-abs",
-        measured_error: 2120.143,
-        ceiling: 2332.0,
-        reason: STABILITY_JAMMED_REASON,
-    },
+    // stability: the seed's soft grain squeezed to C = 0.64 overlaps 0.138 d (the run is
+    // stable); the resolved sphere released at St = 1000 reaches the wall at St 359.
     KnownFailure {
         tiers: BOTH,
         benchmark: "stability",
         case: "dem jammed packing compressed to C = 0.64",
         resolution: "cases",
         metric: "max-overlap-over-d-abs",
-        measured_error: 0.10188,
-        ceiling: 0.112,
+        measured_error: 0.13793,
+        ceiling: 0.151,
         reason: STABILITY_JAMMED_REASON,
     },
     KnownFailure {

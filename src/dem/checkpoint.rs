@@ -98,6 +98,7 @@ impl DemSystem {
             limits,
             coupled_auto: _, // set again by the driver's refit before every coupled step
             guard_overshoots: _, // diagnostics of this run (counted again after a restart)
+            damping_exceedances: _, // likewise
             predicted_velocity,
             predicted_angular_velocity,
             previous_force,
@@ -178,7 +179,7 @@ impl DemSystem {
         e.put(ready);
         e.put(rebuild_pending);
         e.put(index_map);
-        e.put(&limits.map(|l| [l.rayleigh, l.hertz, l.impact_speed, l.max_dt]));
+        e.put(&limits.map(|l| [l.rayleigh, l.hertz, l.impact_speed, l.damping, l.max_dt]));
         e.put(predicted_velocity);
         e.put(predicted_angular_velocity);
         e.put(previous_force);
@@ -290,14 +291,17 @@ impl DemSystem {
         let ready = self.ready;
         self.rebuild_pending = d.get()?;
         self.index_map = d.get()?;
-        self.limits = d
-            .get::<Option<[f64; 4]>>()?
-            .map(|[rayleigh, hertz, impact_speed, max_dt]| TimeStepLimits {
-                rayleigh,
-                hertz,
-                impact_speed,
-                max_dt,
-            });
+        self.limits =
+            d.get::<Option<[f64; 5]>>()?
+                .map(
+                    |[rayleigh, hertz, impact_speed, damping, max_dt]| TimeStepLimits {
+                        rayleigh,
+                        hertz,
+                        impact_speed,
+                        damping,
+                        max_dt,
+                    },
+                );
         // a step that the scene's rule does not give (e.g. fixed by a coupling) is kept
         if self.dt().to_bits() != dt.to_bits() {
             self.params.time_step = TimeStep::Fixed(dt);

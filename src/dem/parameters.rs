@@ -32,6 +32,21 @@ pub enum DampingVelocity {
     Predicted,
 }
 
+impl DampingVelocity {
+    /// The stability interval of the scheme's damping, dt lambda < this for a damping rate
+    /// lambda: 2 for the half-step velocity (explicit Euler in the damping), 1 for the
+    /// predicted one (its extrapolation 2 a(n) - a(n-1) makes it a two-step,
+    /// Adams-Bashforth-like scheme, whose interval is half: the stability benchmark's jammed
+    /// packing of e = 0.051 grains blows up at the Hertz limit with it, not with the
+    /// half-step).
+    pub fn damping_stability_interval(&self) -> f64 {
+        match self {
+            DampingVelocity::HalfStep => 2.0,
+            DampingVelocity::Predicted => 1.0,
+        }
+    }
+}
+
 /// Every numerical knob of a DEM step, with documented defaults: build one from
 /// `DemParameters::default()` with the `with_*` methods, read it with the getters of the
 /// same names, and check it with [`DemParameters::validate`] (which

@@ -92,6 +92,9 @@ pub struct DemSystem {
     /// In-step guard checks of a coupled auto step that found the step above the limit but
     /// within [`crate::dem::COUPLED_OVERSHOOT_LIMIT`] of it, and the worst step / limit.
     pub(in crate::dem) guard_overshoots: (u64, f64),
+    /// Guard checks that found a fixed step above the contact-damping bound, and the worst
+    /// step / bound.
+    pub(in crate::dem) damping_exceedances: (u64, f64),
     pub(in crate::dem) predicted_velocity: Vec<[f64; 3]>,
     pub(in crate::dem) predicted_angular_velocity: Vec<[f64; 3]>,
     pub(in crate::dem) previous_force: Vec<[f64; 3]>,
@@ -157,6 +160,7 @@ impl DemSystem {
             limits: None,
             coupled_auto: false,
             guard_overshoots: (0, 0.0),
+            damping_exceedances: (0, 0.0),
             predicted_velocity: Vec::new(),
             predicted_angular_velocity: Vec::new(),
             previous_force: Vec::new(),
@@ -330,7 +334,7 @@ impl DemSystem {
     pub fn dt(&self) -> f64 {
         match self.params.time_step {
             TimeStep::Fixed(dt) => dt,
-            TimeStep::Auto => self.limits.map_or(0.0, |l| l.max_dt),
+            TimeStep::Auto => self.limits.map_or(0.0, |l| l.auto_dt()),
         }
     }
 

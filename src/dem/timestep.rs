@@ -34,8 +34,22 @@ pub struct TimeStepLimits {
     pub hertz: f64,
     /// The impact speed used for `hertz` [m/s].
     pub impact_speed: f64,
-    /// min(rayleigh_fraction T_R, hertz_fraction T_H) [s].
+    /// The contact-damping bound of the present contacts [s]: the damping scheme's
+    /// stability interval over the largest damping rate a particle sees from all its
+    /// contacts (infinite without contacts; see `DemSystem::contact_damping_rate`).
+    pub damping: f64,
+    /// min(rayleigh_fraction T_R, hertz_fraction T_H) [s]: a fixed step above it is refused.
     pub max_dt: f64,
+}
+
+impl TimeStepLimits {
+    /// The step the guard sets in auto mode: min(max_dt, damping) [s]. The damping bound
+    /// is a conservative estimate (a Gershgorin bound, 1.3-1.7 x below the step at which the
+    /// stability benchmark's jammed packing turns unstable), so it shortens auto steps but
+    /// a fixed step above it is only recorded (`DemSystem::damping_exceedances`), not refused.
+    pub fn auto_dt(&self) -> f64 {
+        self.max_dt.min(self.damping)
+    }
 }
 
 #[cfg(test)]

@@ -13,7 +13,8 @@
 //! run killed while writing leaves the previous checkpoint intact.
 //!
 //! Versions: 6 added the payload length and header checksum (5 and older are refused); 7
-//! the particles' external drag coefficient (the semi-implicit exchange's particle side).
+//! the particles' external drag coefficient (the semi-implicit exchange's particle side) and
+//! the guard's contact-damping bound.
 
 use crate::{Error, Result};
 use std::path::Path;

@@ -205,7 +205,16 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
         } else {
             not_applicable("nothing moves and gravity is off")
         };
-        let (limit_dt, which) = if rf * limits.rayleigh <= hf * limits.hertz {
+        let (limit_dt, which) = if limits.damping < (rf * limits.rayleigh).min(hf * limits.hertz) {
+            (
+                limits.damping,
+                format!(
+                    "the contact damping of the grains' present contacts: {:.4e} s (sets the auto \
+                     step; a fixed step above it is warned of, not refused)",
+                    limits.damping
+                ),
+            )
+        } else if rf * limits.rayleigh <= hf * limits.hertz {
             (
                 rf * limits.rayleigh,
                 format!("Rayleigh: {rf} x T_R = {rf} x {:.4e} s", limits.rayleigh),
@@ -228,6 +237,8 @@ pub fn check(scene: &Scene, file: &str) -> Result<CheckReport> {
                 dt,
                 limited_by: if dt <= limit_dt {
                     format!("fixed in the scene; within the limit {limit_dt:.4e} s set by {which}")
+                } else if dt <= limits.max_dt {
+                    format!("fixed in the scene; above the bound {limit_dt:.4e} s set by {which}, within the refused limit {:.4e} s: the run warns", limits.max_dt)
                 } else {
                     format!("fixed in the scene; ABOVE the limit {limit_dt:.4e} s set by {which}: the run will refuse it")
                 },

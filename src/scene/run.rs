@@ -54,6 +54,9 @@ pub struct RunSummary {
     /// limit but within `dem::COUPLED_OVERSHOOT_LIMIT` of it, and the worst step / limit
     /// (None without particles).
     pub guard_overshoots: Option<(u64, f64)>,
+    /// Guard checks that found a fixed DEM step above the contact-damping bound, and the
+    /// worst step / bound (None without particles).
+    pub damping_exceedances: Option<(u64, f64)>,
 }
 
 /// Columns of `series.csv` common to every scene.
@@ -344,6 +347,7 @@ pub fn run_scene(
         stages,
         neighbour_builds: sim.dem().map(|d| d.neighbor_list().builds),
         guard_overshoots: sim.dem().map(|d| d.guard_overshoots()),
+        damping_exceedances: sim.dem().map(|d| d.damping_exceedances()),
     })
 }
 

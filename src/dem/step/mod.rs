@@ -31,6 +31,9 @@ impl DemSystem {
         self.check_time_step()?;
         self.neighbors.skin = self.skin();
         self.rebuild()?;
+        // again with the contacts the list now holds (the contact-damping bound; a shorter
+        // auto step keeps the skin valid)
+        self.check_time_step()?;
         self.check_initial_overlaps()?;
         self.reset_predicted_velocities();
         self.compute_forces(0.0, None, false)?;

@@ -1,5 +1,7 @@
 //! The time-step guard: the Rayleigh and Hertz time scales of the current state (seed
-//! eqs 3.5, 3.6) and the largest allowed step; in auto mode it sets the step.
+//! eqs 3.5, 3.6) and the largest allowed step (a fixed step above it is refused), and the
+//! contact-damping bound of the present contacts (a conservative estimate: it shortens the
+//! auto step, a fixed step above it is recorded); in auto mode it sets the step.
 
 use crate::dem::contact::ContactLaw;
 use crate::dem::parameters::TimeStep;
@@ -95,14 +97,85 @@ impl DemSystem {
                 hertz = hertz.min(law.contact_time(pair, r, m, impact_speed));
             }
         }
+        let rate = self.contact_damping_rate();
+        let damping = if rate > 0.0 {
+            self.params.damping_velocity.damping_stability_interval() / rate
+        } else {
+            f64::INFINITY
+        };
         let max_dt =
             (self.params.rayleigh_fraction * rayleigh).min(self.params.hertz_fraction * hertz);
         TimeStepLimits {
             rayleigh,
             hertz,
             impact_speed,
+            damping,
             max_dt,
         }
+    }
+
+    /// The largest damping rate [1/s] any particle sees from the contacts it has now: a
+    /// Gershgorin bound on the contact dampers' matrix in the scaled velocities (v, r w).
+    /// A pair contact's dampers act on the relative contact-point velocity v_i - v_j +
+    /// r_i w_i + r_j w_j (four unit terms), so particle i's translational row sums to
+    /// (2 gamma_n + 4 gamma_t) / m_i and its rotational row to 4 gamma_t r_i^2 / I_i per
+    /// contact (gamma_n, gamma_t of the contact law at the pair's overlap). A dense packing
+    /// of strongly damped grains has Z contacts per grain: a grain's rotation is braked by
+    /// all of them, a rate the binary-impact Hertz limit does not see (stability benchmark,
+    /// the jammed packing). Wall contacts are not counted. Zero without contacts.
+    pub(crate) fn contact_damping_rate(&self) -> f64 {
+        let nl = &self.neighbors;
+        let p = &self.particles;
+        let n = p.len();
+        if nl.start.len() != n + 1 || nl.entries.is_empty() {
+            return 0.0;
+        }
+        let law = self.params.contact_model;
+        // per particle: sum of (2 gamma_n + 4 gamma_t) and of 4 gamma_t over its contacts
+        let mut translational = vec![0.0; n];
+        let mut rotational = vec![0.0; n];
+        for i in 0..n {
+            let range = nl.start[i] as usize..nl.start[i + 1] as usize;
+            for e in &nl.entries[range] {
+                let j = e.partner as usize;
+                if j >= n || (p.fixed[i] && p.fixed[j]) {
+                    continue;
+                }
+                let s = nl.shifts[e.shift as usize];
+                let d: [f64; 3] =
+                    std::array::from_fn(|k| p.position[i][k] - p.position[j][k] - s[k]);
+                let overlap = p.radius[i] + p.radius[j] - dot(d, d).sqrt();
+                if overlap <= 0.0 {
+                    continue;
+                }
+                let effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+                let effective_mass = if p.fixed[j] {
+                    p.mass[i]
+                } else if p.fixed[i] {
+                    p.mass[j]
+                } else {
+                    p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])
+                };
+                let pair = self.materials.pair(p.material[i], p.material[j]);
+                let (_, gamma_n, _, gamma_t) =
+                    law.stiffness_and_damping(pair, overlap, effective_radius, effective_mass);
+                for k in [i, j] {
+                    translational[k] += 2.0 * gamma_n + 4.0 * gamma_t;
+                    rotational[k] += 4.0 * gamma_t;
+                }
+            }
+        }
+        let mut rate: f64 = 0.0;
+        for i in 0..n {
+            if p.fixed[i] {
+                continue;
+            }
+            let r = p.radius[i];
+            rate = rate
+                .max(translational[i] / p.mass[i])
+                .max(rotational[i] * r * r / p.inertia[i]);
+        }
+        rate
     }
 
     /// The auto step of a coupled run, which must hold through one CFD step (its `interval`
@@ -119,7 +192,7 @@ impl DemSystem {
                 "a finite step: at least one particle to derive the Rayleigh time from",
             ));
         }
-        self.params.time_step = TimeStep::Fixed(limits.max_dt);
+        self.params.time_step = TimeStep::Fixed(limits.auto_dt());
         self.coupled_auto = true;
         Ok(())
     }
@@ -129,6 +202,13 @@ impl DemSystem {
     /// CFD step was re-fixed under the limit), and the worst step / limit among them.
     pub fn guard_overshoots(&self) -> (u64, f64) {
         self.guard_overshoots
+    }
+
+    /// Guard checks that found a fixed step above the contact-damping bound
+    /// ([`TimeStepLimits::damping`]; within the Rayleigh/Hertz limit, so not refused), and
+    /// the worst step / bound among them.
+    pub fn damping_exceedances(&self) -> (u64, f64) {
+        self.damping_exceedances
     }
 
     /// Apply the guard: record the limits (in auto mode they set [`DemSystem::dt`]); in
@@ -147,6 +227,11 @@ impl DemSystem {
                 }
             }
             TimeStep::Fixed(dt) => {
+                let over_damping = dt / limits.damping;
+                if over_damping > 1.0 && !self.coupled_auto {
+                    self.damping_exceedances.0 += 1;
+                    self.damping_exceedances.1 = self.damping_exceedances.1.max(over_damping);
+                }
                 let ratio = dt / limits.max_dt;
                 if self.coupled_auto && ratio > 1.0 && ratio <= COUPLED_OVERSHOOT_LIMIT {
                     // a coupled auto step inside its CFD step: recorded, re-fixed at the next
