@@ -90,3 +90,30 @@ fn a_fixed_step_above_the_damping_bound_runs_and_is_recorded() {
     assert!(count >= 1, "recorded {count} times");
     assert!(worst > 1.0, "worst {worst}");
 }
+
+#[test]
+fn a_wall_contact_counts_with_the_walls_motion_prescribed() {
+    let material = Material::new(2600.0, 5e6, 0.3).unwrap();
+    let table = MaterialTable::single(material, Interaction::new(0.051, 0.6, 0.0).unwrap());
+    let domain = Domain::open([-2e-3; 3], [2e-3; 3]).unwrap();
+    let params = DemParameters::default().with_gravity([0.0; 3]);
+    let mut dem = DemSystem::new(table, domain, params).unwrap();
+    let (r, overlap) = (2.5e-4, 2e-6);
+    dem.add_particle(ParticleInit::at([0.0, 0.0, r - overlap], r, 0))
+        .unwrap();
+    let plane = PlaneWall::new([0.0; 3], [0.0, 0.0, 1.0]).unwrap();
+    dem.add_wall(Wall::new(WallShape::Plane(plane), 0)).unwrap();
+    dem.rebuild_neighbors().unwrap();
+    let p = dem.particles();
+    let (m, inertia) = (p.mass[0], p.inertia[0]);
+    let pair = *dem.materials().pair(0, 0);
+    let (_, gamma_n, _, gamma_t) =
+        ContactModel::HertzMindlin.stiffness_and_damping(&pair, overlap, r, m);
+    let rate = ((gamma_n + 2.0 * gamma_t) / m).max(2.0 * gamma_t * r * r / inertia);
+    let bound = dem.time_step_limits().damping;
+    assert!(
+        (bound - 1.0 / rate).abs() <= 1e-9 / rate,
+        "{bound:e} vs {:e}",
+        1.0 / rate
+    );
+}

@@ -9,6 +9,7 @@ use crate::dem::particles::ParticleInit;
 use crate::dem::state::DemSystem;
 use crate::dem::timestep::{rayleigh_time, TimeStepLimits};
 use crate::dem::vec3::dot;
+use crate::dem::walls::ContactSet;
 use crate::{Error, Result};
 
 /// How much faster than now the particles may move within one CFD step of a coupled run
@@ -122,19 +123,23 @@ impl DemSystem {
     /// contact (gamma_n, gamma_t of the contact law at the pair's overlap). A dense packing
     /// of strongly damped grains has Z contacts per grain: a grain's rotation is braked by
     /// all of them, a rate the binary-impact Hertz limit does not see (stability benchmark,
-    /// the jammed packing). Wall contacts are not counted. Zero without contacts.
+    /// the jammed packing). A wall contact adds (gamma_n + 2 gamma_t) / m and 2 gamma_t r^2 / I
+    /// (the wall's motion is prescribed). Zero without contacts. (Two n-vectors are
+    /// allocated per call: once per guard evaluation, every `guard_interval` steps.)
     pub(crate) fn contact_damping_rate(&self) -> f64 {
         let nl = &self.neighbors;
         let p = &self.particles;
         let n = p.len();
-        if nl.start.len() != n + 1 || nl.entries.is_empty() {
+        if n == 0 {
             return 0.0;
         }
+        // (the pair list is read only once it is built for these particles)
+        let listed = nl.start.len() == n + 1;
         let law = self.params.contact_model;
         // per particle: sum of (2 gamma_n + 4 gamma_t) and of 4 gamma_t over its contacts
         let mut translational = vec![0.0; n];
         let mut rotational = vec![0.0; n];
-        for i in 0..n {
+        for i in (0..n).filter(|_| listed) {
             let range = nl.start[i] as usize..nl.start[i + 1] as usize;
             for e in &nl.entries[range] {
                 let j = e.partner as usize;
@@ -162,6 +167,29 @@ impl DemSystem {
                 for k in [i, j] {
                     translational[k] += 2.0 * gamma_n + 4.0 * gamma_t;
                     rotational[k] += 4.0 * gamma_t;
+                }
+            }
+        }
+        // wall contacts: the wall's velocity is prescribed, so the contact-point velocity
+        // v_i + r_i w_i has two unit terms (m* = m, R* = r)
+        let mut set = ContactSet::default();
+        for w in &self.walls {
+            for i in 0..n {
+                let (x, r) = (p.position[i], p.radius[i]);
+                if p.fixed[i] || !w.is_near(x, r) {
+                    continue;
+                }
+                w.contacts(x, r, &mut set);
+                let pair = self.materials.pair(p.material[i], w.material);
+                for c in set.as_slice() {
+                    let overlap = r - c.distance;
+                    if overlap <= 0.0 {
+                        continue;
+                    }
+                    let (_, gamma_n, _, gamma_t) =
+                        law.stiffness_and_damping(pair, overlap, r, p.mass[i]);
+                    translational[i] += gamma_n + 2.0 * gamma_t;
+                    rotational[i] += 2.0 * gamma_t;
                 }
             }
         }
