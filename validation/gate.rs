@@ -91,6 +91,13 @@ const IB_ARRAY_DENSE_REASON: &str = "c = 0.343: neighbouring spheres are 0.15 d 
      high with the default quadratic forcing and 24.9 / 20.6 / 11.5 % with the linear at 8 / 10 / 12 cells per \
      diameter (bar 3 %), falling with refinement (full tier of e5b4f95)";
 
+/// Why the isolated and leading spheres of the full-tier wake-drag fail.
+const WAKE_FULL_REASON: &str = "the seed's box (12.5 d x 12.5 d, 5 d upstream, 10 d downstream) at 8 cells per diameter \
+     (the seed's own resolution): the isolated sphere's Cd 1.5962 against the FEM's 1.5105 at Re 54 (+5.67 %, bar 3 %) \
+     and the leading sphere's +5.4 to +5.9 % at L/d 1.5-5 (bar 5 %) are the diffuse interface's over-prediction of the \
+     drag at finite Re (issue 26: +3.6 % at Re 10, +6.1 % at Re 54 for the isolated sphere); the trailing spheres (3.0-3.6 \
+     %) and the ratios (1.9-2.5 %) pass; full run of 5ca2998";
+
 /// Why the jammed packing of the stability benchmark fails.
 const STABILITY_JAMMED_REASON: &str = "stable since the guard's contact-damping bound (peak grain speed 4.6 x the wall's, \
      bar 10 x; before it the auto step of 2.8e-6 s blew up at t = 9.3e-4 s with the default predicted damping velocity); \
@@ -1205,6 +1212,57 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         measured_error: 11.481,
         ceiling: 12.629,
         reason: IB_ARRAY_DENSE_REASON,
+    },
+    // wake-drag, full tier (the seed's box, 8 cells/d): isolated and leading Cd (issue 26)
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "wake-drag",
+        case: "isolated",
+        resolution: "x/d=0.125",
+        metric: "cd-isolated",
+        measured_error: 5.6733,
+        ceiling: 6.24,
+        reason: WAKE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "wake-drag",
+        case: "L/d=1.5",
+        resolution: "x/d=0.125",
+        metric: "cd-lead",
+        measured_error: 5.4325,
+        ceiling: 5.97,
+        reason: WAKE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "wake-drag",
+        case: "L/d=2",
+        resolution: "x/d=0.125",
+        metric: "cd-lead",
+        measured_error: 5.669,
+        ceiling: 6.23,
+        reason: WAKE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "wake-drag",
+        case: "L/d=3",
+        resolution: "x/d=0.125",
+        metric: "cd-lead",
+        measured_error: 5.8346,
+        ceiling: 6.41,
+        reason: WAKE_FULL_REASON,
+    },
+    KnownFailure {
+        tiers: FULL,
+        benchmark: "wake-drag",
+        case: "L/d=5",
+        resolution: "x/d=0.125",
+        metric: "cd-lead",
+        measured_error: 5.9022,
+        ceiling: 6.49,
+        reason: WAKE_FULL_REASON,
     },
     // stability: the seed's soft grain squeezed to C = 0.64 overlaps 0.138 d (the run is
     // stable); the resolved sphere released at St = 1000 reaches the wall at St 359.
