@@ -416,9 +416,10 @@ fn write_known_failures(md: &mut String, results: &[BenchmarkResult]) {
 }
 
 /// Words that mark a metric as no accuracy claim: observed orders, costs, diagnostics,
-/// timings. Such rows stay in the tables, never on an error axis.
+/// timings, pass/fail checks (`(1 = yes)`) and floors a value must reach (`-at-least`,
+/// whose error is the shortfall). Such rows stay in the tables, never on an error axis.
 /// (`wall` only as a time: a metric about a wall, such as a wall flow rate, is an accuracy.)
-pub const NOT_ACCURACY: [&str; 8] = [
+pub const NOT_ACCURACY: [&str; 10] = [
     "order",
     "cost",
     "diagnostic",
@@ -427,6 +428,8 @@ pub const NOT_ACCURACY: [&str; 8] = [
     "wall_time",
     "wall time",
     "wall_s",
+    "(1 = yes)",
+    "-at-least",
 ];
 
 /// Errors below this (per cent, or the metric's units for an `abs` metric) are round-off
@@ -764,7 +767,7 @@ fn cost_figure(r: &BenchmarkResult, panels: &[PanelRows]) -> Option<CostFigure> 
     )];
     if !left_out.is_empty() {
         notes.push(format!(
-            "Not on an error axis (orders, costs, diagnostics, or no row gated): {}.",
+            "Not on an error axis (orders, costs, diagnostics, pass/fail checks, floors, or no row gated): {}.",
             left_out.join(", ")
         ));
     }
@@ -1209,6 +1212,8 @@ mod tests {
             "diagnostic: relative-std-abs",
             "wall_time_per_step",
             "run-error",
+            "refused-naming-time.cfl (1 = yes)",
+            "relative-std-pct-at-least",
         ] {
             assert!(!is_accuracy_metric(m), "{m}");
         }
