@@ -136,9 +136,11 @@ pub enum DragExchange {
     /// the fluid receives sum beta (v_p - u_f^(n+1)) / V_c, i.e. K = sum beta / V_c taken
     /// at the new fluid velocity; each particle receives beta (u_s - v) at every DEM step
     /// with its velocity of that step (the held force carries beta u_s and the non-drag
-    /// forces, [`ParticlePhase::external_drag_mut`] beta). The slip then decays over a CFD
-    /// step by exp(-dt/tau_p) - (dt K/rho_f alpha_f) / (1 + dt K/rho_f alpha_f), below 1 in
-    /// magnitude at any CFD step, so the CFD step is not limited by the exchange; the DEM
+    /// forces, [`ParticlePhase::external_drag_mut`] beta), and after the DEM sub-steps the
+    /// fluid's explicit part is moved to the particles' end velocities. For one particle in
+    /// its cells the slip then decays over a CFD step by exp(-dt/tau_p) / (1 + dt K /
+    /// (rho_f alpha_f)), below 1 at any CFD step, so the CFD step is not limited by the
+    /// exchange; the DEM
     /// step is refused above the particle response time m_p / beta (velocity Verlet with
     /// the drag at the drift velocity shrinks the slip by 1 - dt beta / m_p per step).
     /// Unlike the explicit exchange the two impulses differ (the fluid sees v_p and u_f of
