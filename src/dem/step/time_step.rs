@@ -141,12 +141,15 @@ impl DemSystem {
         let mut rotational = vec![0.0; n];
         for i in (0..n).filter(|_| listed) {
             let range = nl.start[i] as usize..nl.start[i + 1] as usize;
-            for e in &nl.entries[range] {
+            // (a list out of step with the particles is skipped, never indexed past its end)
+            for e in nl.entries.get(range).unwrap_or_default() {
                 let j = e.partner as usize;
                 if j >= n || (p.fixed[i] && p.fixed[j]) {
                     continue;
                 }
-                let s = nl.shifts[e.shift as usize];
+                let Some(&s) = nl.shifts.get(e.shift as usize) else {
+                    continue;
+                };
                 let d: [f64; 3] =
                     std::array::from_fn(|k| p.position[i][k] - p.position[j][k] - s[k]);
                 let overlap = p.radius[i] + p.radius[j] - dot(d, d).sqrt();
@@ -164,6 +167,7 @@ impl DemSystem {
                 let pair = self.materials.pair(p.material[i], p.material[j]);
                 let (_, gamma_n, _, gamma_t) =
                     law.stiffness_and_damping(pair, overlap, effective_radius, effective_mass);
+                // (a fixed partner's terms are counted too: conservative)
                 for k in [i, j] {
                     translational[k] += 2.0 * gamma_n + 4.0 * gamma_t;
                     rotational[k] += 4.0 * gamma_t;
