@@ -43,7 +43,8 @@ pub struct TimeStepLimits {
 }
 
 impl TimeStepLimits {
-    /// The step the guard sets in auto mode: min(max_dt, damping) [s]. The damping bound
+    /// The step the guard sets in auto mode of a DEM-only run: min(max_dt, damping) [s] (the
+    /// coupled refit uses max_dt alone, see `refit_time_step_for_coupling`). The damping bound
     /// is a conservative estimate (a Gershgorin bound, 1.3-1.7 x below the step at which the
     /// stability benchmark's jammed packing turns unstable), so it shortens auto steps but
     /// a fixed step above it is only recorded (`DemSystem::damping_exceedances`), not refused.

@@ -224,7 +224,10 @@ impl DemSystem {
                 "a finite step: at least one particle to derive the Rayleigh time from",
             ));
         }
-        self.params.time_step = TimeStep::Fixed(limits.auto_dt());
+        // the Rayleigh/Hertz limit only: the contact-damping bound is not applied to coupled
+        // runs yet (applied here it changed the full-tier sludge line's trajectory, and a
+        // grain then outran the in-step Hertz check at 1.25 x: refused; open)
+        self.params.time_step = TimeStep::Fixed(limits.max_dt);
         self.coupled_auto = true;
         Ok(())
     }
