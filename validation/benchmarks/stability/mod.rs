@@ -294,39 +294,35 @@ fn dem_cases(out: &mut RunOutput, progress: &dyn Progress) -> Result<()> {
     out.notes
         .push(format!("dem dt = 1.01 x the guard's limit: {msg}"));
 
-    // 2. quartz stiffness with the auto step
-    let started = Instant::now();
-    progress.update("dem quartz", 0.0);
-    let mut s = pairs_scene(None)?;
-    s.materials[0].youngs_modulus = 7e10;
-    let ratio = pairs_energy_ratio(&s)?;
-    out.measurements.push(
-        Measurement::relative(
-            "dem quartz E = 7e10 Pa, auto dt",
-            "ke-after-over-before (ref e^2)",
-            ratio,
-            0.25,
-            RESTITUTION_BAR_PCT,
-        )
-        .with_wall_s(started.elapsed().as_secs_f64()),
-    );
-
-    // 3. density 2e5 with the auto step
-    let started = Instant::now();
-    progress.update("dem density 2e5", 0.0);
-    let mut s = pairs_scene(None)?;
-    s.materials[0].density = 2e5;
-    let ratio = pairs_energy_ratio(&s)?;
-    out.measurements.push(
-        Measurement::relative(
+    // 2-3. quartz stiffness and a density of 2e5 kg/m^3 with the auto step
+    type Stiffen = fn(&mut Scene);
+    let stiff_cases: [(&str, &str, Stiffen); 2] = [
+        ("dem quartz E = 7e10 Pa, auto dt", "dem quartz", |s| {
+            s.materials[0].youngs_modulus = 7e10
+        }),
+        (
             "dem density = 2e5 kg/m^3, auto dt",
-            "ke-after-over-before (ref e^2)",
-            ratio,
-            0.25,
-            RESTITUTION_BAR_PCT,
-        )
-        .with_wall_s(started.elapsed().as_secs_f64()),
-    );
+            "dem density 2e5",
+            |s| s.materials[0].density = 2e5,
+        ),
+    ];
+    for (case, label, stiffen) in stiff_cases {
+        let started = Instant::now();
+        progress.update(label, 0.0);
+        let mut s = pairs_scene(None)?;
+        stiffen(&mut s);
+        let ratio = pairs_energy_ratio(&s)?;
+        out.measurements.push(
+            Measurement::relative(
+                case,
+                "ke-after-over-before (ref e^2)",
+                ratio,
+                0.25,
+                RESTITUTION_BAR_PCT,
+            )
+            .with_wall_s(started.elapsed().as_secs_f64()),
+        );
+    }
 
     // 4. impact at 10 m/s on a plane (quartz)
     let started = Instant::now();
