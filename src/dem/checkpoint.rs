@@ -99,6 +99,7 @@ impl DemSystem {
             coupled_auto: _, // set again by the driver's refit before every coupled step
             guard_overshoots: _, // diagnostics of this run (counted again after a restart)
             damping_exceedances: _, // likewise
+            sorts: _,        // likewise (the sort itself is stateless: every sort_interval steps)
             predicted_velocity,
             predicted_angular_velocity,
             previous_force,

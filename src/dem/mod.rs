@@ -52,7 +52,7 @@ pub use domain::{Boundary, Domain};
 pub use insertion::Factory;
 pub use material::{Interaction, Material, MaterialTable, PairCoefficients};
 pub use neighbor::NeighborList;
-pub use parameters::{DampingVelocity, DemParameters, TimeStep};
+pub use parameters::{DampingVelocity, DemParameters, TimeStep, SCENE_SORT_INTERVAL};
 pub use particles::{ParticleInit, Particles};
 pub use state::{DemSystem, StageTimers};
 pub use step::time_step::{COUPLED_OVERSHOOT_LIMIT, COUPLED_SPEED_HEADROOM};

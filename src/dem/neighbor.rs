@@ -496,6 +496,10 @@ impl NeighborList {
     }
 
     /// Apply an old -> new index map (after removals) to the previous list.
+    /// Renumber the old list by `map` (old index -> new, `u32::MAX` = removed): removals
+    /// keep the order, a spatial sort permutes it. A pair whose two particles the map puts
+    /// in the other order is stored from the other side (i < j): its tangential history,
+    /// the displacement of i relative to j, changes sign and its image shift is mirrored.
     fn remap_old(&mut self, map: &[u32], n_new: usize) {
         let n_old = self.old_start.len().saturating_sub(1);
         if n_old != map.len() {
@@ -504,31 +508,66 @@ impl NeighborList {
             self.old_history.clear();
             return;
         }
-        let mut start = vec![0u32; n_new + 1];
-        let mut entries = Vec::with_capacity(self.old_entries.len());
-        let mut history = Vec::with_capacity(self.old_entries.len());
-        for i_old in 0..n_old {
-            let i_new = map[i_old];
+        let mut pairs: Vec<(u32, PairEntry, [f64; 3])> = Vec::with_capacity(self.old_entries.len());
+        for (i_old, &i_new) in map.iter().enumerate() {
             if i_new == u32::MAX {
                 continue;
             }
             for k in self.old_start[i_old] as usize..self.old_start[i_old + 1] as usize {
-                let e = &self.old_entries[k];
-                let j = map[e.partner as usize];
-                if j != u32::MAX {
-                    entries.push(PairEntry { partner: j, ..*e });
-                    history.push(self.old_history[k]);
+                let e = self.old_entries[k];
+                let j_new = map[e.partner as usize];
+                if j_new == u32::MAX {
+                    continue;
+                }
+                let h = self.old_history[k];
+                if i_new < j_new {
+                    pairs.push((
+                        i_new,
+                        PairEntry {
+                            partner: j_new,
+                            ..e
+                        },
+                        h,
+                    ));
+                } else {
+                    let entry = PairEntry {
+                        partner: i_new,
+                        shift: mirrored_shift(e.shift),
+                        touching: e.touching,
+                    };
+                    pairs.push((j_new, entry, [-h[0], -h[1], -h[2]]));
                 }
             }
-            start[i_new as usize + 1] = entries.len() as u32;
         }
-        // indices are order-preserving, so rows stay in order; fill gaps
-        for i in 1..=n_new {
-            start[i] = start[i].max(start[i - 1]);
+        // (already in order for an order-preserving map; a stable sort keeps it)
+        pairs.sort_by_key(|(i, e, _)| (*i, e.partner));
+        let mut start = vec![0u32; n_new + 1];
+        for (i, _, _) in &pairs {
+            start[*i as usize + 1] += 1;
+        }
+        for i in 0..n_new {
+            start[i + 1] += start[i];
         }
         self.old_start = start;
-        self.old_entries = entries;
-        self.old_history = history;
+        self.old_entries = pairs.iter().map(|(_, e, _)| *e).collect();
+        self.old_history = pairs.iter().map(|(_, _, h)| *h).collect();
+    }
+}
+
+/// The code of the opposite image shift in [`shift_table`]'s numbering (0 = none, then
+/// the 26 shifts in z-, y-, x-major order without the centre): shifts[mirrored(c)] =
+/// -shifts[c].
+fn mirrored_shift(code: u8) -> u8 {
+    if code == 0 {
+        return 0;
+    }
+    // position in the full 27-entry (sz, sy, sx) cube, centre = 13
+    let full = if code <= 13 { code - 1 } else { code };
+    let opposite = 26 - full;
+    if opposite < 13 {
+        opposite + 1
+    } else {
+        opposite
     }
 }
 
@@ -603,6 +642,18 @@ mod tests {
     use super::*;
     use crate::dem::domain::Boundary;
     use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn the_mirrored_shift_code_names_the_opposite_image() {
+        let domain = Domain::new([0.0; 3], [1.0, 2.0, 3.0], [Boundary::Periodic; 3]).unwrap();
+        let table = shift_table(&domain);
+        assert_eq!(table.len(), 27);
+        for (code, s) in table.iter().enumerate() {
+            let m = mirrored_shift(code as u8) as usize;
+            assert_eq!(table[m], [-s[0], -s[1], -s[2]], "code {code}");
+            assert_eq!(mirrored_shift(m as u8) as usize, code);
+        }
+    }
 
     fn brute_force(x: &[[f64; 3]], r: &[f64], skin: f64, domain: &Domain) -> Vec<(usize, usize)> {
         let ext = domain.extent();

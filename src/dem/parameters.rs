@@ -82,7 +82,15 @@ pub struct DemParameters {
     /// Largest overlap allowed between particles (or with a wall) when a run starts,
     /// as a fraction of the effective radius R*. Default 0.05.
     pub(in crate::dem) max_initial_overlap: f64,
+    /// Steps between spatial sorts of the particles (renumbered in neighbour-cell order;
+    /// ids go with them), 0 = never. Default 0: a coupling keeps per-particle state by
+    /// index between DEM steps; a DEM-only scene sorts every 1000 steps
+    /// ([`SCENE_SORT_INTERVAL`]). Only systems of at least 4096 particles are sorted.
+    pub(in crate::dem) sort_interval: u64,
 }
+
+/// The spatial sort interval of DEM-only scenes [steps] (LAMMPS' `atom_modify sort` default).
+pub const SCENE_SORT_INTERVAL: u64 = 1000;
 
 impl Default for DemParameters {
     fn default() -> Self {
@@ -98,6 +106,7 @@ impl Default for DemParameters {
             skin: None,
             guard_interval: 100,
             max_initial_overlap: 0.05,
+            sort_interval: 0,
         }
     }
 }
@@ -158,6 +167,11 @@ impl DemParameters {
         self.max_initial_overlap
     }
 
+    /// Steps between spatial sorts of the particles (0 = never).
+    pub fn sort_interval(&self) -> u64 {
+        self.sort_interval
+    }
+
     /// This with `gravity` set (gravitational acceleration [m/s^2].)
     pub fn with_gravity(mut self, gravity: [f64; 3]) -> Self {
         self.gravity = gravity;
@@ -215,6 +229,13 @@ impl DemParameters {
     /// This with `guard_interval` set (steps between re-evaluations of the time-step guard.)
     pub fn with_guard_interval(mut self, guard_interval: u64) -> Self {
         self.guard_interval = guard_interval;
+        self
+    }
+
+    /// This with `sort_interval` set (steps between spatial sorts, 0 = never; only for a
+    /// system whose particles nobody else indexes between steps).
+    pub fn with_sort_interval(mut self, sort_interval: u64) -> Self {
+        self.sort_interval = sort_interval;
         self
     }
 

@@ -175,6 +175,29 @@ impl Particles {
         map
     }
 
+    /// Reorder the particles: particle k becomes the old particle `order[k]` (`order` is a
+    /// permutation of 0..len; checked by the caller). Ids go with their particles.
+    pub(crate) fn permute(&mut self, order: &[u32]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            let old = std::mem::take(v);
+            *v = order.iter().map(|&k| old[k as usize]).collect();
+        }
+        apply(&mut self.position, order);
+        apply(&mut self.velocity, order);
+        apply(&mut self.angular_velocity, order);
+        apply(&mut self.force, order);
+        apply(&mut self.torque, order);
+        apply(&mut self.external_force, order);
+        apply(&mut self.external_torque, order);
+        apply(&mut self.external_drag, order);
+        apply(&mut self.radius, order);
+        apply(&mut self.mass, order);
+        apply(&mut self.inertia, order);
+        apply(&mut self.material, order);
+        apply(&mut self.id, order);
+        apply(&mut self.fixed, order);
+    }
+
     /// Total translational kinetic energy sum 1/2 m v^2 [J] (fixed particles excluded).
     pub fn kinetic_energy_translational(&self) -> f64 {
         (0..self.len())

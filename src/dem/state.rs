@@ -112,6 +112,8 @@ pub struct DemSystem {
     /// force passes, so a fused step need not write the total to `particles.force`.
     pub(in crate::dem) block_force: Vec<[f64; 3]>,
     pub(in crate::dem) block_torque: Vec<[f64; 3]>,
+    /// Spatial sorts done so far ([`crate::dem::DemParameters::sort_interval`]).
+    pub(in crate::dem) sorts: u64,
 }
 
 /// What a first half kick and drift pass found.
@@ -161,6 +163,7 @@ impl DemSystem {
             coupled_auto: false,
             guard_overshoots: (0, 0.0),
             damping_exceedances: (0, 0.0),
+            sorts: 0,
             predicted_velocity: Vec::new(),
             predicted_angular_velocity: Vec::new(),
             previous_force: Vec::new(),
@@ -242,7 +245,7 @@ impl DemSystem {
         removed
     }
 
-    fn compose_index_map(&mut self, map: Vec<u32>) {
+    pub(in crate::dem) fn compose_index_map(&mut self, map: Vec<u32>) {
         self.index_map = Some(match self.index_map.take() {
             None => map,
             Some(prev) => prev
@@ -310,6 +313,16 @@ impl DemSystem {
     /// Simulated time [s].
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Spatial sorts (renumberings of the particles) done so far.
+    pub fn sorts(&self) -> u64 {
+        self.sorts
+    }
+
+    /// Whether the run is set up (guard, lists and forces at t = 0 done by the first step).
+    pub fn is_ready(&self) -> bool {
+        self.ready
     }
 
     /// Steps taken.

@@ -157,6 +157,13 @@ pub fn dem_parameters(scene: &Scene) -> DemParameters {
             _ => dem::DampingVelocity::Predicted,
         })
         .with_impact_speed(characteristic_impact_speed(scene))
+        // the couplings keep per-particle state by index between DEM steps: only a
+        // DEM-only scene renumbers its particles
+        .with_sort_interval(if scene.fluid.is_none() {
+            dem::SCENE_SORT_INTERVAL
+        } else {
+            0
+        })
 }
 
 /// The DEM system of a scene with particles and its walls, without any particle yet

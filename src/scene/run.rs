@@ -249,6 +249,9 @@ fn read_pvd(path: &Path) -> Vec<(f64, String)> {
         .collect()
 }
 
+/// Most steps `run_scene` takes between two looks at outputs and progress.
+const STEPS_PER_CALL: u64 = 64;
+
 /// Load, build (or restore) and run `scene_path`, calling `progress` about five
 /// times a wall second.
 pub fn run_scene(
@@ -295,8 +298,13 @@ pub fn run_scene(
         // step until the end time is reached (to a millionth of a step of round-off)
         while sim.time() < end - 1e-6 * sim.dt() {
             let before = sim.steps();
+            // as many steps at once as reach neither the next output nor checkpoint nor the
+            // end (a DEM-only scene fuses them), at most STEPS_PER_CALL for the progress
+            let next = |n: u64| if n > 0 { n - before % n } else { u64::MAX };
+            let most = STEPS_PER_CALL.min(next(every)).min(next(checkpoint_every));
+            let n = sim.steps_before(end, most).max(1);
             let step_start = Instant::now();
-            sim.step()?;
+            sim.advance(n)?;
             step_seconds += step_start.elapsed().as_secs_f64();
             let steps = sim.steps();
             // a coupled step advances `interval` DEM steps: act when a multiple was crossed

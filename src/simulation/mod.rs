@@ -312,6 +312,44 @@ impl Simulation {
         }
     }
 
+    /// How many of the next `most` steps [`Self::advance`] may take at once so that the
+    /// simulated time stays below `end` before each of them (the driver's stop rule,
+    /// `time < end - 1e-6 dt`): a DEM-only scene between two guard evaluations (the step
+    /// is constant there) counts them exactly, with the DEM's own sum `time += dt`; any
+    /// other scene (the coupled and fluid steps change) takes one step at a time.
+    pub fn steps_before(&self, end: f64, most: u64) -> u64 {
+        let Physics::Particles(d) = &self.physics else {
+            return most.min(1);
+        };
+        let dt = d.dt();
+        if !d.is_ready() || dt.is_nan() || dt <= 0.0 {
+            return most.min(1);
+        }
+        let guard = d.params().guard_interval().max(1);
+        let most = most.min(guard - d.step_count() % guard);
+        let (mut time, mut steps) = (d.time(), 0);
+        while steps < most && time < end - 1e-6 * dt {
+            time += dt;
+            steps += 1;
+        }
+        steps
+    }
+
+    /// Advance by `n` steps; a DEM-only scene takes them in one [`DemSystem::run`] (the
+    /// second half kick of a step and the first of the next in one pass over the
+    /// particles, bit-identical to `n` calls of [`Self::step`]).
+    pub fn advance(&mut self, n: u64) -> Result<()> {
+        match &mut self.physics {
+            Physics::Particles(d) => d.run(n),
+            _ => {
+                for _ in 0..n {
+                    self.step()?;
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// Advance by `n` steps, from inside the thread pool (stepping from outside it hands
     /// every step to the pool and back: a thread switch per step). A caller that steps
     /// one at a time in its own loop does best to run that loop in `rayon::scope` too.

@@ -3,8 +3,9 @@
 //! ([`integrate`]), wall motion, boundaries, neighbour update ([`neighbours`]), forces
 //! (pair contacts [`pair_forces`], wall contacts [`wall_forces`], gravity and the
 //! external hook), second half kick, fault check ([`faults`]), insertion
-//! ([`insertion`]) and the time-step guard ([`time_step`]); [`energy`] holds the
-//! diagnostics. This file is the pipeline that calls them in that order.
+//! ([`insertion`]) and the time-step guard ([`time_step`]), with a spatial renumbering of
+//! the particles every `sort_interval` steps before the neighbour update ([`sorting`]);
+//! [`energy`] holds the diagnostics. This file is the pipeline that calls them in that order.
 
 mod energy;
 mod faults;
@@ -12,6 +13,7 @@ mod insertion;
 mod integrate;
 mod neighbours;
 mod pair_forces;
+mod sorting;
 pub(crate) mod time_step;
 mod wall_forces;
 
@@ -98,6 +100,9 @@ impl DemSystem {
         self.timers.integrate += t0.elapsed().as_secs_f64();
 
         let t1 = Instant::now();
+        if self.sort_is_due() {
+            self.sort_spatially();
+        }
         if self.rebuild_pending
             || moved
             || !self.neighbors.verlet_is_valid(&self.particles.position)

@@ -75,6 +75,8 @@ impl DemSystem {
                         kept.push(k);
                     }
                 }
+                // a spatial sort permutes the particles: match the old entries in the new order
+                kept.sort_by_key(|&k| old[k].particle);
                 old_index = kept;
             }
             list.capacity = capacity;
