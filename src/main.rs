@@ -138,7 +138,14 @@ fn run(scene: &Path, out: Option<PathBuf>, restart: Option<PathBuf>) -> ExitCode
                 let builds = summary
                     .neighbour_builds
                     .map_or(String::new(), |n| format!("; {n} neighbour-list builds"));
-                println!("time per stage (stages.csv): {}{builds}", parts.join(", "));
+                let sorts = summary
+                    .spatial_sorts
+                    .filter(|&n| n > 0)
+                    .map_or(String::new(), |n| format!(", {n} spatial sorts"));
+                println!(
+                    "time per stage (stages.csv): {}{builds}{sorts}",
+                    parts.join(", ")
+                );
             }
             if let Some((n, worst)) = summary.guard_overshoots.filter(|g| g.0 > 0) {
                 println!(

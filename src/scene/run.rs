@@ -50,6 +50,8 @@ pub struct RunSummary {
     pub stages: Vec<StageTime>,
     /// Neighbour-list builds of the DEM over the run (None without particles).
     pub neighbour_builds: Option<u64>,
+    /// Spatial sorts (renumberings) of the particles over the run (None without particles).
+    pub spatial_sorts: Option<u64>,
     /// Guard checks inside a coupled CFD step that found the auto DEM step above the
     /// limit but within `dem::COUPLED_OVERSHOOT_LIMIT` of it, and the worst step / limit
     /// (None without particles).
@@ -62,7 +64,9 @@ pub struct RunSummary {
 /// Columns of `series.csv` common to every scene.
 const BASE_COLUMNS: [&str; 3] = ["time_s", "step", "dt_s"];
 /// Columns of the particles (when the scene has them).
-const DEM_COLUMNS: [&str; 7] = [
+/// (`pair_contacts`: particle pairs touching at the last force evaluation; the mean
+/// position is the centroid of the centres, e.g. half a settled bed's height.)
+const DEM_COLUMNS: [&str; 11] = [
     "particle_count",
     "removed_count",
     "kinetic_energy_J",
@@ -70,6 +74,10 @@ const DEM_COLUMNS: [&str; 7] = [
     "mean_velocity_y_m_s",
     "mean_velocity_z_m_s",
     "particle_steps",
+    "pair_contacts",
+    "mean_position_x_m",
+    "mean_position_y_m",
+    "mean_position_z_m",
 ];
 /// Columns of the fluid (when the scene has one): kinetic energy, the flow rate
 /// through the x = x_min face plane, the bulk velocity along the forcing axis (x
@@ -149,9 +157,11 @@ impl Outputs {
                 let p = dem.particles();
                 let n = p.len().max(1) as f64;
                 let mut mean = [0.0; 3];
-                for v in &p.velocity {
+                let mut centroid = [0.0; 3];
+                for (v, x) in p.velocity.iter().zip(&p.position) {
                     for a in 0..3 {
                         mean[a] += v[a] / n;
+                        centroid[a] += x[a] / n;
                     }
                 }
                 row.extend([
@@ -162,6 +172,10 @@ impl Outputs {
                     mean[1],
                     mean[2],
                     dem.step_count() as f64,
+                    dem.pair_contact_count() as f64,
+                    centroid[0],
+                    centroid[1],
+                    centroid[2],
                 ]);
             }
             if let Some(f) = sim.fluid() {
@@ -354,6 +368,7 @@ pub fn run_scene(
         checkpoint: checkpoint_path,
         stages,
         neighbour_builds: sim.dem().map(|d| d.neighbor_list().builds),
+        spatial_sorts: sim.dem().map(|d| d.sorts()),
         guard_overshoots: sim.dem().map(|d| d.guard_overshoots()),
         damping_exceedances: sim.dem().map(|d| d.damping_exceedances()),
     })
