@@ -4,30 +4,28 @@
 //! acts: the box has no external force at all).
 //!
 //! The conserved quantity. One coupled step n (seed 3.1.4, src/coupling/resolved/) imposes
-//! the spheres' rigid motion v^n on the faces they cover, giving the fluid the impulse J^n,
-//! and gives each sphere F^n dt = -J^n + rho_f V_p (v^n - v^(n-1)) (Uhlmann 2005, eq 24 with
-//! the internal fluid moving rigidly), held over the DEM sub-steps. The fluid's own step
+//! the spheres' rigid motion on the faces they cover, giving the fluid the impulse J^n, and
+//! gives each sphere F^n dt = -J^n + P^n - P^(n-1) (Kempe & Froehlich 2012), P the fluid's
+//! momentum in the sphere's volume at the end of a step, on that step's coverage
+//! (`IbCoupling::interior_momenta`), held over the DEM sub-steps. The fluid's own step
 //! (flux-form central advection, the Laplacian) and its projection change its momentum
 //! only by telescoping sums that vanish in a periodic box. So
 //!
-//!   P = sum_faces rho_f u h^3 - sum_p rho_f V_p v_p^(n, imposed) + sum_p (m_p v_p + F_p dt_dem / 2)
+//!   Q = sum_faces rho_f u h^3 - sum_p P_p + sum_p (m_p v_p + F_p dt_dem / 2)
 //!
-//! is conserved: the fluid outside the spheres (the fictitious fluid inside a sphere moves
-//! with the velocity imposed last and carries rho_f V_p of it) plus the spheres, whose
-//! velocity is taken at the DEM's half step (velocity Verlet kicks by F dt/2 with the force
-//! of the end of the last DEM step before its next drift; the leapfrog velocity
-//! v + F dt_dem / (2 m) changes by exactly F dt per step: Hairer, Lubich & Wanner 2003,
-//! section I.1.4). As in `CoupledSimulation::total_momentum`, it is measured from the end
-//! of the first coupled step (before it the half kick owed at t = 0 is not defined).
+//! is conserved: the fluid outside the spheres plus the spheres, whose velocity is taken at
+//! the DEM's half step (velocity Verlet kicks by F dt/2 with the force of the end of the
+//! last DEM step before its next drift; the leapfrog velocity v + F dt_dem / (2 m) changes by
+//! exactly F dt per step: Hairer, Lubich & Wanner 2003, section I.1.4). As in
+//! `CoupledSimulation::total_momentum`, it is measured from the end of the first coupled
+//! step (before it the half kick owed at t = 0 is not defined).
 //!
-//! The density ratio is 2.5 (the explicit internal-fluid scheme is stable above about 1.2,
-//! src/coupling/resolved/free.rs).
+//! The density ratio is 2.5.
 
 #![allow(clippy::needless_range_loop)] // particle and axis loops index several arrays
 
 use proppant::scene::{build, Scene};
 use proptest::prelude::*;
-use std::f64::consts::PI;
 use std::path::Path;
 
 const RADIUS: f64 = 5e-4;
@@ -111,18 +109,18 @@ fn fluid_momentum(sim: &proppant::simulation::Simulation) -> [f64; 3] {
     })
 }
 
-/// The conserved momentum of the module docs, with `imposed` the sphere velocities the last
-/// coupled step imposed [kg m/s], and the sum of the magnitudes of its particle terms.
-fn total_momentum(sim: &proppant::simulation::Simulation, imposed: &[[f64; 3]]) -> [f64; 3] {
+/// The conserved momentum Q of the module docs [kg m/s].
+fn total_momentum(sim: &proppant::simulation::Simulation) -> [f64; 3] {
     let fluid = fluid_momentum(sim);
     let dem = sim.dem().unwrap();
     let p = dem.particles();
+    let interior = sim.resolved().unwrap().ib().interior_momenta();
     let half = 0.5 * dem.dt();
     std::array::from_fn(|d| {
         let mut total = fluid[d];
         for i in 0..p.len() {
-            let internal = FLUID_DENSITY * 4.0 / 3.0 * PI * p.radius[i].powi(3);
-            total += p.mass[i] * p.velocity[i][d] + half * p.force[i][d] - internal * imposed[i][d];
+            let inside = interior[i].expect("measured at every step").linear[d];
+            total += p.mass[i] * p.velocity[i][d] + half * p.force[i][d] - inside;
         }
         total
     })
@@ -150,9 +148,8 @@ fn drift(
             })
             .sum()
     };
-    let mut imposed = sim.dem().unwrap().particles().velocity.clone();
     sim.step().unwrap();
-    let p0 = total_momentum(&sim, &imposed);
+    let p0 = total_momentum(&sim);
     let naive = |sim: &proppant::simulation::Simulation| -> [f64; 3] {
         let f = fluid_momentum(sim);
         let p = sim.dem().unwrap().particles().linear_momentum();
@@ -161,9 +158,8 @@ fn drift(
     let n0 = naive(&sim);
     let (mut worst, mut fluid_max, mut naive_worst): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for _ in 1..steps {
-        imposed.clone_from(&sim.dem().unwrap().particles().velocity);
         sim.step().unwrap();
-        let p = total_momentum(&sim, &imposed);
+        let p = total_momentum(&sim);
         let f = fluid_momentum(&sim);
         let n = naive(&sim);
         for d in 0..3 {

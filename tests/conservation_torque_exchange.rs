@@ -3,8 +3,11 @@
 //!
 //! Resolved (immersed boundary, src/coupling/resolved/): the torque on each sphere equals
 //! minus the angular momentum the IB forcing gave the fluid, about the sphere's centre,
-//! plus the internal-fluid term, T dt = -L + rho_f I_V (omega^n - omega^(n-1)) with
-//! I_V = 8 pi r^5 / 15 (Uhlmann 2005, eq 24), and likewise F dt = -J + rho_f V (v^n - v^(n-1)).
+//! plus the change of the angular momentum of the fluid in the sphere's volume over the
+//! step, T dt = -L + A_after - A_before with A = rho_f h^3 sum alpha r x u over the faces
+//! the sphere covers (covered fractions alpha; Kempe & Froehlich 2012), and likewise
+//! F dt = -J + P_after - P_before, P = rho_f h^3 sum alpha u (at a sphere's first step, as
+//! here, both are taken on the step's coverage, before and after the step).
 //! L and J are measured here from the velocity fields alone: two identical fluids make the
 //! same step, one through `IbCoupling::step` (step, imposition, projection), the other with
 //! the same step and projection but no imposition; the imposition's field change is then
@@ -21,7 +24,9 @@
 
 #![allow(clippy::needless_range_loop)] // particle and axis loops index several arrays
 
-use proppant::coupling::resolved::{ForcingScheme, IbCoupling, ParticleView, RigidMotion};
+use proppant::coupling::resolved::{
+    fluid_layouts, ForcingScheme, IbCoupling, ParticleCoverage, ParticleView, RigidMotion,
+};
 use proppant::fluid::{Boundaries, FluidSolver, Grid};
 use proppant::scene::{build, Scene};
 use proptest::prelude::*;
@@ -95,6 +100,40 @@ fn resolved_exchange(
     let velocity: Vec<[f64; 3]> = spheres.iter().map(|s| s.now.velocity).collect();
     let angular: Vec<[f64; 3]> = spheres.iter().map(|s| s.now.angular_velocity).collect();
     let radius = vec![RADIUS; 2];
+    // the fluid's momentum and angular momentum in each sphere's volume, summed here over
+    // the covered fractions of the faces (before the step and after it)
+    let layouts = fluid_layouts(&coupled);
+    let coverage: Vec<ParticleCoverage> = spheres
+        .iter()
+        .map(|s| {
+            let mut c = ParticleCoverage::default();
+            c.compute_faces(&layouts, s.centre, RADIUS);
+            c
+        })
+        .collect();
+    let interior = |f: &FluidSolver| -> Vec<([f64; 3], [f64; 3])> {
+        let mass = RHO * H * H * H;
+        coverage
+            .iter()
+            .map(|c| {
+                let (mut linear, mut angular) = ([0.0; 3], [0.0; 3]);
+                for d in 0..3 {
+                    let field = f.velocity()[d].data();
+                    for p in &c.faces[d].points {
+                        let mut e = [0.0; 3];
+                        e[d] = mass * p.fraction * field[p.index];
+                        linear[d] += e[d];
+                        let m = cross(p.offset, e);
+                        for a in 0..3 {
+                            angular[a] += m[a];
+                        }
+                    }
+                }
+                (linear, angular)
+            })
+            .collect()
+    };
+    let before = interior(&coupled);
     ib.step(
         &mut coupled,
         dt,
@@ -108,6 +147,7 @@ fn resolved_exchange(
     .unwrap();
     plain.step(dt).unwrap();
     plain.project(dt).unwrap();
+    let after = interior(&coupled);
 
     // the imposition's change of every (non-duplicate) face, and its impulse and moment
     // about each sphere's centre, from the fields alone
@@ -153,18 +193,16 @@ fn resolved_exchange(
             }
         }
     }
-    let volume = 4.0 / 3.0 * PI * RADIUS.powi(3);
-    let inertia = 8.0 * PI / 15.0 * RHO * RADIUS.powi(5);
     let (mut force_err, mut torque_err, mut share): (f64, f64, f64) = (0.0, 0.0, 1.0);
-    for (k, s) in spheres.iter().enumerate() {
+    for k in 0..spheres.len() {
         let diag = &ib.diagnostics[k];
         let (mut f_scale, mut t_scale, mut l_norm, mut int_norm) = (0.0f64, 0.0f64, 0.0, 0.0);
         let mut f_res = [0.0; 3];
         let mut t_res = [0.0; 3];
         for a in 0..3 {
-            // F dt = -J + rho_f V dv, T dt = -L + rho_f I_V domega (Uhlmann 2005, eq 24)
-            let f_int = RHO * volume * (s.now.velocity[a] - s.before.velocity[a]);
-            let t_int = inertia * (s.now.angular_velocity[a] - s.before.angular_velocity[a]);
+            // F dt = -J + P_after - P_before, T dt = -L + A_after - A_before
+            let f_int = after[k].0[a] - before[k].0[a];
+            let t_int = after[k].1[a] - before[k].1[a];
             f_res[a] = diag.force[a] * dt - (-impulse[k][a] + f_int);
             t_res[a] = diag.torque[a] * dt - (-moment[k][a] + t_int);
             f_scale = f_scale.max(impulse[k][a].abs() + f_int.abs());
@@ -183,9 +221,10 @@ fn resolved_exchange(
 }
 
 /// Bar on the torque (and force) balance relative to |L| + |internal term|: measured at
-/// most 1.9e-15 over the cases (every forcing); halving the internal-fluid term of the
-/// torque (src/coupling/resolved/forces.rs) gave 0.40, and a moment arm off by a face
-/// offset (h/2) or a wrong sign of one axis of `r x dJ` would give O(h / r) = 0.25 or O(1).
+/// most 1.9e-15 over the cases (every forcing) with the rigid-body internal term of the
+/// time; halving that term of the torque (src/coupling/resolved/forces.rs) gave 0.40, and a
+/// moment arm off by a face offset (h/2) or a wrong sign of one axis of `r x dJ` would give
+/// O(h / r) = 0.25 or O(1).
 const EXCHANGE_BAR: f64 = 1e-12;
 
 proptest! {

@@ -146,6 +146,10 @@ fn settling_unresolved_runs_and_its_vtk_parses_back() {
     let (out, files) = run_and_read_back("settling_unresolved.toml", Some(0.01));
     assert!(files >= 2);
     let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let column = |name: &str| {
+        let header = series.lines().next().unwrap();
+        header.split(',').position(|c| c == name).unwrap()
+    };
     let last: Vec<f64> = series
         .lines()
         .last()
@@ -154,9 +158,10 @@ fn settling_unresolved_runs_and_its_vtk_parses_back() {
         .map(|v| v.parse().unwrap())
         .collect();
     // falling (drag-limited, not free fall: g t = 0.098 m/s after 10 ms) and the fluid moved
-    let vz = last[8];
+    let vz = last[column("mean_velocity_z_m_s")];
     assert!(vz < -0.01 && vz > -0.06, "vz = {vz}");
-    assert!(last[10] > 0.0, "fluid kinetic energy {}", last[10]);
+    let energy = last[column("fluid_kinetic_energy_J")];
+    assert!(energy > 0.0, "fluid kinetic energy {energy}");
     let _ = std::fs::remove_dir_all(out);
 }
 

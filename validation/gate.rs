@@ -108,9 +108,10 @@ const STABILITY_JAMMED_REASON: &str = "stable since the guard's contact-damping 
 
 /// Why the resolved wall strike of the stability benchmark fails.
 const STABILITY_STRIKE_REASON: &str = "the sphere is released at 0.692 m/s (St = 1000) 0.1 d above the floor in a fluid at \
-     rest and reaches the wall at 0.248 m/s (St 359): the impulsive start (added mass) and the near-wall resistance at \
-     8 cells per diameter take 64 % of its speed; e_wet = 0.623 against Legendre et al.'s e_dry exp(-35/St) = 0.816 at \
-     St 359 (23.6 %); a set-up that reaches the wall at St 1000 (a longer run-up, a co-moving start) is not built yet";
+     rest and reaches the wall at 0.416 m/s (St 601): the impulsive start (added mass) and the near-wall resistance at \
+     8 cells per diameter take 40 % of its speed (64 % before the interior fluid's momentum was measured from the \
+     field); e_wet = 0.648 against Legendre et al.'s e_dry exp(-35/St) = 0.849 at St 601 (23.7 %); a set-up that \
+     reaches the wall at St 1000 (a longer run-up, a co-moving start) is not built yet";
 
 /// The known failures of both tiers (each entry names its tiers).
 pub const KNOWN_FAILURES: &[KnownFailure] = &[
@@ -1265,7 +1266,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         reason: WAKE_FULL_REASON,
     },
     // stability: the seed's soft grain squeezed to C = 0.64 overlaps 0.138 d (the run is
-    // stable); the resolved sphere released at St = 1000 reaches the wall at St 359.
+    // stable); the resolved sphere released at St = 1000 reaches the wall at St 601.
     KnownFailure {
         tiers: BOTH,
         benchmark: "stability",
@@ -1282,7 +1283,7 @@ pub const KNOWN_FAILURES: &[KnownFailure] = &[
         case: "resolved sphere released at St = 1000 toward a wall",
         resolution: "cases",
         metric: "wet-restitution (ref Legendre 2006)",
-        measured_error: 23.636,
+        measured_error: 23.667,
         ceiling: 25.99,
         reason: STABILITY_STRIKE_REASON,
     },

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Side-by-side DEM timing on the user's path (issue 23): a poured polydisperse bed through
-# `proppant run` (benches/peers/pour.toml, the library's default numerics) and LIGGGHTS 3.8
-# (benches/peers/in.dem_pour: five sizes 0.40-0.60 mm in equal numbers, insert/pack), run
-# alternately in one script. Both: N grains at solid fraction 0.24 in a closed 15 x 15 x H mm
+# `proppant run` (benches/peers/pour.toml, the library's default numerics; random-dense
+# placement) and LIGGGHTS 3.8 (benches/peers/in.dem_pour; insert/pack), both five sizes
+# 0.40-0.60 mm in equal numbers, run alternately in one script. Both: N grains at solid fraction 0.24 in a closed 15 x 15 x H mm
 # box of six plane walls (H = 20.2 mm x N / 16 000), Hertz with history, e 0.5, mu 0.6,
 # E 5e6 Pa, nu 0.3, rho 2600, dt 1e-6 s, NSTEPS steps (default 100 000: fall and settle).
 #
@@ -40,7 +40,7 @@ cp "$root/target/release/proppant" "$work/proppant"
 scene_for() { # n -> path of the scene with n grains (count and box height scaled)
     local n=$1 h
     h=$(awk -v n="$n" 'BEGIN{printf "%.6e", 20.2e-3 * n / 16000}')
-    sed -e "s/^count = 16000/count = $n/" -e "s/20\.2e-3/$h/g" -e "s/pour N=16000/pour N=$n/" \
+    sed -e "s/^count = 3200/count = $((n / 5))/" -e "s/20\.2e-3/$h/g" -e "s/pour N=16000/pour N=$n/" \
         -e "s/^end = 0\.1$/end = $(awk -v s="$NSTEPS" 'BEGIN{printf "%.6e", s * 1e-6}')/" \
         "$here/pour.toml" > "$work/pour_$n.toml"
     echo "$work/pour_$n.toml"
@@ -83,7 +83,7 @@ summary=()
     echo "Produced by \`benches/peers/liggghts_pour.sh\` on $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, load average at start $(cut -d' ' -f1-3 /proc/loadavg)."
     echo "$(liggghts -in /dev/null -echo none -log none 2>&1 | grep -m1 -o 'LIGGGHTS (Version[^)]*)' || echo 'LIGGGHTS version unknown'); proppant commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo '?')."
     echo
-    echo "Scene: \`benches/peers/pour.toml\` (diameters uniform in 0.4-0.6 mm, random-dense placement) and \`benches/peers/in.dem_pour\` (five sizes 0.40-0.60 mm in equal numbers, insert/pack), solid fraction 0.24 in a closed 15 x 15 x H mm box of six plane walls, Hertz with history, e 0.5, mu 0.6, E 5e6 Pa, nu 0.3, rho 2600, dt 1e-6 s, $NSTEPS steps. Runs alternate the two codes ($REPEATS repeat(s)); ns per particle-step of the time loop. Compare ratios, not absolute times (the machine is shared). Coordination number = 2 x pair contacts / N; the bed statistic is the mean centre height."
+    echo "Scene: \`benches/peers/pour.toml\` (random-dense placement) and \`benches/peers/in.dem_pour\` (insert/pack), five sizes 0.40-0.60 mm in equal numbers, solid fraction 0.24 in a closed 15 x 15 x H mm box of six plane walls, Hertz with history, e 0.5, mu 0.6, E 5e6 Pa, nu 0.3, rho 2600, dt 1e-6 s, $NSTEPS steps. Runs alternate the two codes ($REPEATS repeat(s)); ns per particle-step of the time loop. Compare ratios, not absolute times (the machine is shared). Coordination number = 2 x pair contacts / N; the bed statistic is the mean centre height."
     echo
     echo "| N | run | code | threads/ranks | ns per particle-step | final KE_trans [J] | pair contacts | mean centre height [m] |"
     echo "|---|---|---|---|---|---|---|---|"

@@ -14,7 +14,7 @@
 //!
 //! Versions: 6 added the payload length and header checksum (5 and older are refused); 7
 //! the particles' external drag coefficient (the semi-implicit exchange's particle side) and
-//! the guard's contact-damping bound.
+//! the guard's contact-damping bound; 8 the resolved coupling's interior fluid momenta.
 
 use crate::{Error, Result};
 use std::path::Path;
@@ -22,7 +22,7 @@ use std::path::Path;
 /// Written at the start of every checkpoint file.
 pub const MAGIC: &[u8] = b"PROPPANT-CHECKPOINT";
 /// Bumped whenever the layout changes; older files are refused by name.
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
 
 /// Appends values to a byte buffer.
 #[derive(Debug, Default)]

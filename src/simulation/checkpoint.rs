@@ -1,8 +1,9 @@
 //! Checkpoints of a whole [`Simulation`]: the scene, the DEM and fluid state and the
-//! resolved coupling's previous rigid motions, in the versioned, CRC-checked container of
+//! resolved coupling's previous rigid motions and interior fluid momenta, in the versioned, CRC-checked container of
 //! [`crate::io::checkpoint`]. A restored run continues bit-identically.
 
 use super::{BuildReport, Physics, Simulation};
+use crate::coupling::resolved::FluidMomentum;
 use crate::scene::build::{build_fluid, check_available, empty_dem, report_dem, report_fluid};
 use crate::scene::schema::Scene;
 use crate::{Error, Result};
@@ -31,6 +32,14 @@ impl Simulation {
             let (v, w) = r.last_motions();
             e.put(&v.to_vec());
             e.put(&w.to_vec());
+            // the fluid's momentum in each particle's volume at the end of the last step
+            let interior: Vec<Option<([f64; 3], [f64; 3])>> = r
+                .ib()
+                .interior_momenta()
+                .iter()
+                .map(|m| m.map(|m| (m.linear, m.angular)))
+                .collect();
+            e.put(&interior);
         }
         Ok(crate::io::checkpoint::finish(e))
     }
@@ -116,7 +125,8 @@ impl Simulation {
                     d.error("resolved coupling: velocity and angular velocity counts differ")
                 );
             }
-            Some((v, w))
+            let interior: Vec<Option<([f64; 3], [f64; 3])>> = d.get()?;
+            Some((v, w, interior))
         } else {
             None
         };
@@ -124,8 +134,13 @@ impl Simulation {
             return Err(d.error("trailing bytes after the state"));
         }
         let mut sim = Simulation::assemble(scene, scene_dir, report, dem, fluid, true)?;
-        if let (Physics::Resolved(r), Some((v, w))) = (&mut sim.physics, last_motion) {
+        if let (Physics::Resolved(r), Some((v, w, interior))) = (&mut sim.physics, last_motion) {
             r.prime(v, w);
+            let interior: Vec<Option<FluidMomentum>> = interior
+                .into_iter()
+                .map(|m| m.map(|(linear, angular)| FluidMomentum { linear, angular }))
+                .collect();
+            r.ib_mut().set_interior_momenta(&interior);
         }
         Ok(sim)
     }

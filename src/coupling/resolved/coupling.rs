@@ -8,8 +8,9 @@
 //!    set from a quadratic profile, [`ForcingScheme`]);
 //! 3. `fluid.project(dt)` restores continuity (`p += phi`).
 //!
-//! Then per particle: hydrodynamic force and torque by momentum exchange plus the
-//! internal-fluid inertia (Uhlmann 2005), the pressure part (seed eq 3.33, pressure
+//! Then per particle: hydrodynamic force and torque by momentum exchange plus the change
+//! of the fluid's momentum in the particle's volume, measured on the field before and after
+//! the step (Kempe & Froehlich 2012), the pressure part (seed eq 3.33, pressure
 //! term), the viscous rest, buoyancy (eq 3.34) and Re_p ([`super::forces`]).
 //!
 //! The fluid must run with `gravity = [0, 0, 0]`: its pressure is then the dynamic
@@ -19,7 +20,8 @@
 
 use super::coverage::{MacLayouts, ParticleCoverage, PointLayout};
 use super::forces::{
-    buoyancy, check_resolution, hydrodynamic_force, pressure_force, ParticleDiagnostics,
+    buoyancy, check_resolution, fluid_momentum, hydrodynamic_force, pressure_force, FluidMomentum,
+    ParticleDiagnostics,
 };
 use super::forcing::{ForcingScheme, MomentumExchange, RigidMotion};
 use crate::correlations::particle_reynolds;
@@ -104,6 +106,11 @@ pub struct IbCoupling {
     covered_shell: f64,
     previous: Vec<Option<RigidMotion>>,
     exchange: Vec<MomentumExchange>,
+    /// The fluid's momentum in each particle's volume before the step.
+    internal_before: Vec<FluidMomentum>,
+    /// The fluid's momentum in each particle's volume at the end of the last step, on that
+    /// step's coverage (None: not seen yet).
+    internal_after: Vec<Option<FluidMomentum>>,
     /// Diagnostics of the last step, one per particle.
     pub diagnostics: Vec<ParticleDiagnostics>,
     times: IbStageTimes,
@@ -140,6 +147,8 @@ impl IbCoupling {
             covered_shell: 0.0,
             previous: Vec::new(),
             exchange: Vec::new(),
+            internal_before: Vec::new(),
+            internal_after: Vec::new(),
             diagnostics: Vec::new(),
             times: IbStageTimes::default(),
         }
@@ -167,15 +176,13 @@ impl IbCoupling {
         self.covered_at.resize(n, None);
         self.previous.resize(n, None);
         self.exchange.resize(n, MomentumExchange::default());
+        self.internal_before.resize(n, FluidMomentum::default());
+        self.internal_after.resize(n, None);
         self.diagnostics.resize(n, ParticleDiagnostics::default());
 
-        // Step 1: the fluid ignoring the particles.
-        let t0 = Instant::now();
-        let report = fluid.step(dt)?;
+        // The faces and cells each particle covers (independent per particle; they depend on
+        // the positions only).
         let t1 = Instant::now();
-        self.times.fluid += (t1 - t0).as_secs_f64();
-
-        // Step 2: coverage (independent per particle), then the imposition (shared fields).
         let layouts = self.layouts;
         let shell = self.forcing.shell(layouts.cells.h);
         if self.covered_shell != shell {
@@ -205,10 +212,33 @@ impl IbCoupling {
                     faces.points.retain(|p| free_faces[p.index]);
                 }
             });
-        let t2 = Instant::now();
-        self.times.coverage += (t2 - t1).as_secs_f64();
         let density = fluid.density();
         let h = fluid.grid().h;
+        // the fluid's momentum in each particle's volume before the step (Kempe & Froehlich
+        // 2012: d/dt of the integral over the moving volume): the last step's end value on
+        // its own coverage, so the fluid and the particles together conserve momentum; at a
+        // particle's first step, measured on this step's coverage
+        {
+            let [u, v, w] = fluid.velocity();
+            let fields = [u.data(), v.data(), w.data()];
+            for ((before, after), cov) in self
+                .internal_before
+                .iter_mut()
+                .zip(&self.internal_after)
+                .zip(&self.coverage)
+            {
+                *before = after.unwrap_or_else(|| fluid_momentum(cov, fields, density, h));
+            }
+        }
+        let t0 = Instant::now();
+        self.times.coverage += (t0 - t1).as_secs_f64();
+
+        // Step 1: the fluid ignoring the particles.
+        let report = fluid.step(dt)?;
+        let t2 = Instant::now();
+        self.times.fluid += (t2 - t0).as_secs_f64();
+
+        // Step 2: the imposition (shared fields).
         self.exchange
             .iter_mut()
             .for_each(|e| *e = MomentumExchange::default());
@@ -265,7 +295,27 @@ impl IbCoupling {
             let dw: [f64; 3] =
                 std::array::from_fn(|d| motion.angular_velocity[d] - previous.angular_velocity[d]);
             let r = particles.radius[i];
-            let (force, torque) = hydrodynamic_force(&self.exchange[i], dt, density, r, dv, dw);
+            // the change of the fluid's momentum in the particle's volume over the step; a
+            // particle whose rigid motion did not change since the last step (fixed, or
+            // prescribed at a constant velocity) keeps a constant interior momentum (at its
+            // first step the interior may still hold fluid of another velocity: measured)
+            let unchanged = self.previous[i].is_some() && dv == [0.0; 3] && dw == [0.0; 3];
+            let after = {
+                let [u, v, w] = fluid.velocity();
+                fluid_momentum(
+                    &self.coverage[i],
+                    [u.data(), v.data(), w.data()],
+                    density,
+                    h,
+                )
+            };
+            let internal_change = if unchanged {
+                FluidMomentum::default()
+            } else {
+                after.minus(&self.internal_before[i])
+            };
+            self.internal_after[i] = Some(after);
+            let (force, torque) = hydrodynamic_force(&self.exchange[i], dt, &internal_change);
             let pressure = pressure_force(&self.coverage[i], &self.layouts, fluid.pressure());
             let slip: [f64; 3] =
                 std::array::from_fn(|d| self.far_field_velocity[d] - motion.velocity[d]);
@@ -303,9 +353,23 @@ impl IbCoupling {
         self.previous.extend_from_slice(motions);
     }
 
-    /// Forget the previous motions (e.g. after particles were removed or re-ordered).
+    /// The fluid's momentum in each particle's volume at the end of the last step, on that
+    /// step's coverage (None: not seen yet). For checkpoints and momentum budgets.
+    pub fn interior_momenta(&self) -> &[Option<FluidMomentum>] {
+        &self.internal_after
+    }
+
+    /// Restore the interior momenta after a restart (as [`Self::interior_momenta`] gave).
+    pub fn set_interior_momenta(&mut self, momenta: &[Option<FluidMomentum>]) {
+        self.internal_after.clear();
+        self.internal_after.extend_from_slice(momenta);
+    }
+
+    /// Forget the previous motions and interior momenta (e.g. after particles were removed
+    /// or re-ordered).
     pub fn reset_history(&mut self) {
         self.previous.clear();
         self.covered_at.clear();
+        self.internal_after.clear();
     }
 }

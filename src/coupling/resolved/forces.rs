@@ -2,23 +2,26 @@
 //! split, buoyancy (seed eq 3.34), the particle Reynolds number, and the
 //! resolution guard (at least 8 cells per diameter; seed section 4.3.4 after Hager 2014).
 //!
-//! Total force by momentum exchange (Uhlmann 2005, eq 24, with the rigid-body
-//! approximation of the internal fluid):
-//!   F_h = -J / dt + rho_f V_p (u_p^n - u_p^{n-1}) / dt,
-//!   T_h = -L / dt + rho_f I_V (omega^n - omega^{n-1}) / dt,  I_V = (8 pi / 15) r^5,
-//! where J, L are the momentum and angular momentum the imposition gave the fluid
-//! (see [`super::forcing`]). The second terms account for the fluid inside the
-//! particle's own volume, which the fictitious-domain fluid carries along with
-//! the particle: without them an accelerating particle would be under-forced by
-//! rho_f V_p du_p/dt (Uhlmann 2005, section 2.3).
-//! This is the discrete equivalent of seed eq 3.33 (the volume integral of
+//! Total force by momentum exchange with the fluid inside the particle measured from the
+//! field (Kempe & Froehlich 2012, J. Comput. Phys. 231, eqs 8-9; Uhlmann 2005, eq 24):
+//!   F_h = (-J + P_after - P_before) / dt,   T_h = (-L + A_after - A_before) / dt,
+//! where J, L are the momentum and angular momentum the imposition gave the fluid (see
+//! [`super::forcing`]) and P = rho_f h^3 sum alpha u, A = rho_f h^3 sum alpha r x u the
+//! momentum and angular momentum of the fluid in the particle's volume (covered fractions
+//! alpha of the MAC faces, [`fluid_momentum`]): P_before is the last step's P_after, on that
+//! step's coverage (the integral over the moving volume), so the fluid and the particles
+//! together conserve momentum exactly. The interior's rigid velocity then cancels between J and P_after, which is what
+//! keeps a free sphere stable near and below the fluid's density; Uhlmann's rigid-body
+//! approximation of the second term, rho_f V du_p/dt, is stable only above a density ratio
+//! of about 1.2. A particle whose rigid motion did not change over the step (fixed, or
+//! prescribed at a constant velocity) keeps a constant interior momentum: its second term
+//! is zero. This is the discrete equivalent of seed eq 3.33 (the volume integral of
 //! -grad p + mu lap u over the particle) plus the internal-fluid inertia.
 
 use super::coverage::{MacLayouts, ParticleCoverage};
-use super::forcing::MomentumExchange;
+use super::forcing::{add_moment, MomentumExchange};
 use crate::correlations::sphere_volume;
 use crate::{Error, Result};
-use std::f64::consts::PI;
 
 /// Fewest cells across a particle diameter (Hager 2014; seed section 4.3.4).
 pub const MIN_CELLS_PER_DIAMETER: f64 = 8.0;
@@ -52,25 +55,59 @@ pub fn buoyancy(radius: f64, fluid_density: f64, gravity: [f64; 3]) -> [f64; 3] 
     ]
 }
 
-/// Hydrodynamic force [N] and torque [N m] on the particle from one imposition.
-/// `velocity_change` / `angular_velocity_change`: the particle's rigid velocity now
-/// minus at the previous imposition (zero for fixed particles).
+/// Momentum [kg m/s] and angular momentum about the particle centre [kg m^2/s] of the fluid
+/// in a particle's volume.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FluidMomentum {
+    pub linear: [f64; 3],
+    pub angular: [f64; 3],
+}
+
+impl FluidMomentum {
+    /// `self - earlier`, component by component.
+    pub fn minus(&self, earlier: &FluidMomentum) -> FluidMomentum {
+        FluidMomentum {
+            linear: std::array::from_fn(|d| self.linear[d] - earlier.linear[d]),
+            angular: std::array::from_fn(|d| self.angular[d] - earlier.angular[d]),
+        }
+    }
+}
+
+/// The fluid's momentum in the particle's volume from the face velocities `velocity[axis]`:
+/// P = rho_f h^3 sum alpha u, A = rho_f h^3 sum alpha r x (u e_axis) over the covered faces
+/// (Kempe & Froehlich 2012, eq 9: the volume integral of u over the particle).
+pub fn fluid_momentum(
+    coverage: &ParticleCoverage,
+    velocity: [&[f64]; 3],
+    fluid_density: f64,
+    h: f64,
+) -> FluidMomentum {
+    let mass_per_fraction = fluid_density * h * h * h;
+    let mut momentum = FluidMomentum::default();
+    for (axis, field) in velocity.into_iter().enumerate() {
+        for p in &coverage.faces[axis].points {
+            let dm = mass_per_fraction * p.fraction * field[p.index];
+            momentum.linear[axis] += dm;
+            add_moment(&mut momentum.angular, p.offset, axis, dm);
+        }
+    }
+    momentum
+}
+
+/// Hydrodynamic force [N] and torque [N m] on the particle from one imposition, J and L in
+/// `exchange`, and the change over the step of the fluid's momentum in its volume,
+/// `internal_change` (zero for a particle whose rigid motion did not change).
 pub fn hydrodynamic_force(
     exchange: &MomentumExchange,
     dt: f64,
-    fluid_density: f64,
-    radius: f64,
-    velocity_change: [f64; 3],
-    angular_velocity_change: [f64; 3],
+    internal_change: &FluidMomentum,
 ) -> ([f64; 3], [f64; 3]) {
-    let internal_mass = fluid_density * sphere_volume(radius);
-    let internal_inertia = 8.0 * PI / 15.0 * fluid_density * radius.powi(5);
     let mut force = [0.0; 3];
     let mut torque = [0.0; 3];
     for d in 0..3 {
-        force[d] = (-exchange.impulse[d] + internal_mass * velocity_change[d]) / dt;
-        torque[d] =
-            (-exchange.angular_impulse[d] + internal_inertia * angular_velocity_change[d]) / dt;
+        // F_h = (-J + dP) / dt, T_h = (-L + dA) / dt (Kempe & Froehlich 2012, eqs 8-9)
+        force[d] = (-exchange.impulse[d] + internal_change.linear[d]) / dt;
+        torque[d] = (-exchange.angular_impulse[d] + internal_change.angular[d]) / dt;
     }
     (force, torque)
 }
@@ -129,6 +166,7 @@ mod tests {
     use super::*;
     use crate::coupling::resolved::coverage::MacLayouts;
     use crate::fluid::Grid;
+    use std::f64::consts::PI;
 
     #[test]
     fn resolution_guard_refuses_below_eight_cells() {
@@ -178,20 +216,61 @@ mod tests {
     }
 
     #[test]
-    fn internal_fluid_term_for_an_accelerating_particle_in_still_fluid() {
-        // No exchange (the fluid inside already moved rigidly): force = rho_f V du/dt.
-        let ex = MomentumExchange::default();
-        let (f, t) = hydrodynamic_force(&ex, 1e-3, 1000.0, 1e-3, [0.0, 0.0, 2e-3], [0.0, 1.0, 0.0]);
-        let m = 1000.0 * sphere_volume(1e-3);
-        assert!((f[2] - m * 2.0).abs() < 1e-12);
-        let i = 8.0 * PI / 15.0 * 1000.0 * 1e-15;
-        assert!((t[1] - i * 1e3).abs() < 1e-18);
-        // A pure exchange: the fluid was pushed +x, so the particle feels -x.
+    fn the_fluid_moving_rigidly_inside_a_particle_has_its_rigid_momentum() {
+        // Faces at u = U: P = rho_f V U (the covered fractions sum to V exactly); faces at
+        // omega x r: A = (8 pi / 15) rho_f r^5 omega to within the cut faces' offsets.
+        let grid = Grid::new(20, 20, 20, 1e-4, [0.0; 3]).unwrap();
+        let layouts = MacLayouts::new(&grid, [false; 3]);
+        let (centre, r) = ([1.03e-3, 0.99e-3, 1.0e-3], 4.5e-4);
+        let mut cov = ParticleCoverage::default();
+        cov.compute(&layouts, centre, r);
+        let momentum_of = |motion: crate::coupling::resolved::RigidMotion| {
+            let mut fields: Vec<Vec<f64>> =
+                (0..3).map(|a| vec![0.0; layouts.faces[a].len()]).collect();
+            for (axis, field) in fields.iter_mut().enumerate() {
+                for p in &cov.faces[axis].points {
+                    field[p.index] = motion.velocity_at(p.offset)[axis];
+                }
+            }
+            fluid_momentum(&cov, [&fields[0], &fields[1], &fields[2]], 1000.0, grid.h)
+        };
+        let u = [0.01, -0.02, 0.005];
+        let m = momentum_of(crate::coupling::resolved::RigidMotion {
+            velocity: u,
+            angular_velocity: [0.0; 3],
+        });
+        let mass = 1000.0 * sphere_volume(r);
+        for (p, u) in m.linear.iter().zip(u) {
+            assert!((p - mass * u).abs() < 1e-6 * mass * 0.02, "{m:?}");
+        }
+        let omega = 30.0;
+        let m = momentum_of(crate::coupling::resolved::RigidMotion {
+            velocity: [0.0; 3],
+            angular_velocity: [0.0, 0.0, omega],
+        });
+        let inertia = 8.0 * PI / 15.0 * 1000.0 * r.powi(5);
+        assert!(
+            (m.angular[2] / (inertia * omega) - 1.0).abs() < 0.03,
+            "{m:?}"
+        );
+        assert!(
+            m.linear.iter().all(|p| p.abs() < 0.02 * mass * omega * r),
+            "{m:?}"
+        );
+        // the force: the exchange is taken from the particle, the interior's gain given to it
         let ex = MomentumExchange {
             impulse: [1e-9, 0.0, 0.0],
             angular_impulse: [0.0; 3],
         };
-        let (f, _) = hydrodynamic_force(&ex, 1e-3, 1000.0, 1e-3, [0.0; 3], [0.0; 3]);
-        assert!((f[0] + 1e-6).abs() < 1e-18);
+        let change = FluidMomentum {
+            linear: [0.0, 0.0, 3e-9],
+            angular: [0.0, 2e-12, 0.0],
+        };
+        let (f, t) = hydrodynamic_force(&ex, 1e-3, &change);
+        assert!(
+            (f[0] + 1e-6).abs() < 1e-18 && (f[2] - 3e-6).abs() < 1e-18,
+            "{f:?}"
+        );
+        assert!((t[1] - 2e-9).abs() < 1e-21, "{t:?}");
     }
 }

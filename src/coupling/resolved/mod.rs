@@ -27,9 +27,11 @@
 //! nu dt/h^2 = 1).
 //!
 //! The hydrodynamic force and torque come from the momentum the imposition gave the
-//! fluid plus the inertia of the fluid inside the particle (Uhlmann 2005), the
-//! pressure part from the eq 3.33 pressure term ([`forces`]); buoyancy is eq 3.34.
-//! Particles resolved by fewer than 8 cells per diameter are refused.
+//! fluid plus the change of the momentum of the fluid inside the particle, measured from
+//! the field (Kempe & Froehlich 2012), the pressure part from the eq 3.33 pressure term
+//! ([`forces`]); buoyancy is eq 3.34. Free spheres are stable down to a density ratio of
+//! 0.7 ([`free::MIN_DENSITY_RATIO`], 0.75, refuses lighter ones). Particles resolved by
+//! fewer than 8 cells per diameter are refused.
 //!
 //! Modules: [`overlap`] (geometry), [`coverage`] (which faces/cells a particle
 //! covers), [`forcing`] (velocity imposition + momentum exchange), [`forces`]
@@ -52,8 +54,8 @@ pub use coverage::{
     accumulate_solid_fraction, Coverage, CoveredPoint, MacLayouts, ParticleCoverage, PointLayout,
 };
 pub use forces::{
-    buoyancy, check_resolution, hydrodynamic_force, pressure_force, ParticleDiagnostics,
-    MIN_CELLS_PER_DIAMETER,
+    buoyancy, check_resolution, fluid_momentum, hydrodynamic_force, pressure_force, FluidMomentum,
+    ParticleDiagnostics, MIN_CELLS_PER_DIAMETER,
 };
 pub use forcing::{
     first_layer_slip, impose_interpolated, impose_rigid_velocity, ForcingScheme, IbForcing,

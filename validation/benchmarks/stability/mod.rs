@@ -820,20 +820,57 @@ fn fluid_cases(out: &mut RunOutput, progress: &dyn Progress) -> Result<()> {
 /// The resolved cases.
 fn resolved_cases(out: &mut RunOutput, progress: &dyn Progress) -> Result<()> {
     let file = "resolved_wall_strike.toml";
-    // density ratios below the free-sphere limit: refused with the limit named
-    for density in [1000.0, 500.0] {
+    // free spheres at the fluid's density and at the lowest ratio the scheme supports: they
+    // run toward the wall and may not gain speed; below the limit: refused with it named
+    for density in [1000.0, 1000.0 * DENSITY_RATIO_LIMIT] {
         let started = Instant::now();
         let mut s = parse(WALL_STRIKE, file)?;
         s.materials[0].density = density;
         // a lighter sphere has a shorter contact: 5e-7 s is within the guard's limit at 500
         s.time.dem_dt = TimeStep::Fixed(5e-7);
+        let release = s.particles[0].velocity[2].abs();
+        let mut sim = build(&s, file)?;
+        let mut peak: f64 = 0.0;
+        let mut finite = true;
+        // the same CFD time as the St = 1000 strike (half the DEM step, twice the steps)
+        for _ in 0..2 * STRIKE_CFD_STEPS {
+            sim.step()?;
+            let d = dem(&sim)?;
+            finite &= finite_state(d);
+            let v = d.particles().velocity[0];
+            peak = peak.max((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
+        }
+        let ratio = density / 1000.0;
+        let value = if finite { peak / release } else { f64::NAN };
+        out.measurements.push(
+            at_most(
+                &format!("resolved free sphere density ratio {ratio} released toward a wall"),
+                "peak-speed-over-release-speed-abs",
+                value,
+                1.0,
+            )
+            .with_wall_s(started.elapsed().as_secs_f64()),
+        );
+        out.notes.push(format!(
+            "resolved density ratio {ratio}: released at {release:.4} m/s, peak speed after \
+             the first step {peak:.4e} m/s ({value:.4} x), {:.3e} s",
+            sim.time()
+        ));
+    }
+    {
+        let started = Instant::now();
+        let mut s = parse(WALL_STRIKE, file)?;
+        let density = 0.8 * DENSITY_RATIO_LIMIT * 1000.0;
+        s.materials[0].density = density;
+        s.time.dem_dt = TimeStep::Fixed(5e-7);
         let result = build(&s, file).and_then(|mut sim| sim.step());
         let (ok, msg) = refused_naming(&result, &[&format!(">= {DENSITY_RATIO_LIMIT}")]);
-        let ratio = density / 1000.0;
+        // (named to two decimals: 0.8 x 0.75 is 0.6000000000000001 in binary)
+        let ratio = format!("{:.2}", density / 1000.0);
         out.measurements.push(
             check(
                 &format!("resolved free sphere density ratio {ratio}"),
-                "refused-naming-the-limit-1.2 (1 = yes)",
+                &format!("refused-naming-the-limit-{DENSITY_RATIO_LIMIT} (1 = yes)"),
                 ok,
             )
             .with_wall_s(started.elapsed().as_secs_f64()),
@@ -971,7 +1008,7 @@ impl Benchmark for Stability {
          single settling particle at x/d = 1 with the centre and divided schemes (the seed's \
          Fig 4.1 overshoot and oscillation reproduced) and the smoothed scheme (no \
          overshoot); a slot flow at Re 2000 at CFL 0.9 (bounded) and 1.1 (refused); free \
-         resolved spheres below the density ratio 1.2 (refused), striking a wall at \
+         resolved spheres at density ratios 1 and 0.75 (no speed gained) and 0.6 (refused), striking a wall at \
          St = 1000 (wet restitution) and in contact inside one cell layer (bounded)."
     }
     fn references(&self) -> Vec<Reference> {
