@@ -502,14 +502,16 @@ impl NeighborList {
     /// the displacement of i relative to j, changes sign and its image shift is mirrored.
     fn remap_old(&mut self, map: &[u32], n_new: usize) {
         let n_old = self.old_start.len().saturating_sub(1);
-        if n_old != map.len() {
+        // (a map also covering particles appended since the last build, e.g. a sort right
+        // after an insertion: they have no old pairs)
+        if n_old > map.len() {
             self.old_start.clear();
             self.old_entries.clear();
             self.old_history.clear();
             return;
         }
         let mut pairs: Vec<(u32, PairEntry, [f64; 3])> = Vec::with_capacity(self.old_entries.len());
-        for (i_old, &i_new) in map.iter().enumerate() {
+        for (i_old, &i_new) in map[..n_old].iter().enumerate() {
             if i_new == u32::MAX {
                 continue;
             }

@@ -1,5 +1,5 @@
 //! Spatial sort: every `sort_interval` steps the particles are renumbered in the order of
-//! the neighbour list's cells, so that a particle's partners sit near it in memory (the
+//! cells of the neighbour search's edge, so that a particle's partners sit near it in memory (the
 //! pair pass reads each partner's position, velocity and spin; the gather reads each
 //! pair's reaction). LAMMPS, and so LIGGGHTS, sort atoms by spatial bins every 1000 steps
 //! by default (`atom_modify sort`). Ids go with their particles; the contact histories of
@@ -183,10 +183,16 @@ mod tests {
     fn a_sorted_run_follows_the_unsorted_one_with_every_contact_history_carried() {
         let mut plain = shuffled_packing(0);
         let mut sorted = shuffled_packing(1000);
-        plain.run(999).unwrap();
-        sorted.run(999).unwrap();
+        plain.run(1000).unwrap();
+        sorted.run(1000).unwrap();
         // before the sort the two are the same run, bit for bit
         assert_eq!(by_id(&plain), by_id(&sorted));
+        // a grain inserted right before the sort (above the packing): the index map then
+        // also covers a particle the last list did not have
+        for sys in [&mut plain, &mut sorted] {
+            let top = [3.1e-3, 4.2e-3, 1.2e-2];
+            sys.add_particle(ParticleInit::at(top, 2.5e-4, 0)).unwrap();
+        }
         let nl = sorted.neighbor_list();
         let periodic_touching = nl
             .entries
@@ -201,9 +207,9 @@ mod tests {
             .filter(|s| s.history.iter().any(|c| *c != 0.0))
             .count();
         assert!(wall_history > 100, "{wall_history}");
-        // step 1000 sorts, then both run on
-        plain.run(41).unwrap();
-        sorted.run(41).unwrap();
+        // the next step (step count 1000) sorts, then both run on
+        plain.run(40).unwrap();
+        sorted.run(40).unwrap();
         assert_eq!(sorted.sorts(), 1);
         let ids = &sorted.particles().id;
         let moved = ids
