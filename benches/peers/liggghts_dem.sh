@@ -20,17 +20,8 @@ root="$(cd "$here/../.." && pwd)"
 NSTEPS="${NSTEPS:-20000}"
 REPEATS="${REPEATS:-1}"
 V0=0.05
-# LIGGGHTS with 2 MPI ranks (context for the 2-thread speed-up): on an oversubscribed
-# machine busy-polling MPI ranks take 8x longer, so by default they run only when the load
-# average is below the core count. LIGGGHTS_MPI=1 forces them, LIGGGHTS_MPI=0 skips them.
-LIGGGHTS_MPI="${LIGGGHTS_MPI:-auto}"
-if [ "$LIGGGHTS_MPI" = auto ]; then
-    LIGGGHTS_MPI=$(awk -v n="$(nproc)" '{print ($1 < n) ? 1 : 0}' /proc/loadavg)
-fi
-if ! command -v liggghts >/dev/null 2>&1; then
-    apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y liggghts
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# LIGGGHTS installed, LIGGGHTS_MPI set (2 ranks only on an idle machine)
+source "$here/liggghts_setup.sh"
 cd "$root"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
